@@ -18,7 +18,9 @@ add_library(fnz_dem
   engine/TimeStepPlan.cpp
   engine/Engine.cpp
   engine/NozzleBoundary.cpp
-  engine/ImplicitFiber.cpp)
+  engine/ImplicitFiber.cpp
+  engine/StateArchive.cpp
+  engine/EngineState.cpp)
 target_include_directories(fnz_dem PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/physics ${CMAKE_CURRENT_SOURCE_DIR}/fiber ${CMAKE_CURRENT_SOURCE_DIR}/engine)
 # fnz_sampling: the OpenFOAM flow (flow/type foam) and the nozzle wall (CGAL stays private to fnz_locator).

@@ -5,9 +5,11 @@
 #include "FoamFlow.h"
 #include "InputError.h"
 #include "NozzleBoundary.h"
+#include "StateArchive.h"
 #include "TextFile.h"
 
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -136,50 +138,164 @@ std::string clock(double s)
 
 } // namespace
 
+namespace {
+
+volatile std::sig_atomic_t interruptSignal = 0;
+
+extern "C" void onInterrupt(int signal) { interruptSignal = signal; }
+
+// First line where two texts differ, for the message about a checkpoint of another scene.
+std::string firstDifference(const std::string& a, const std::string& b)
+{
+    std::istringstream x(a), y(b);
+    std::string l, m;
+    for (int line = 1;; ++line) {
+        const bool hasL = static_cast<bool>(std::getline(x, l)), hasM = static_cast<bool>(std::getline(y, m));
+        if (!hasL && !hasM) return "none";
+        if (!hasL || !hasM || l != m) return "line " + std::to_string(line) + ": '" + m + "' was '" + l + "'";
+    }
+}
+
+// The exits and balance tables of a nozzle run: appended to, cut back to a checkpoint's length on restart.
+std::ofstream openTable(const fs::path& file, const std::string& header, std::optional<std::uintmax_t> keepBytes)
+{
+    if (keepBytes) {
+        std::error_code ec;
+        const std::uintmax_t size = fs::file_size(file, ec);
+        if (ec || size < *keepBytes)
+            throw InputError(file.string() + ": shorter than the checkpoint records (" + std::to_string(*keepBytes) +
+                             " bytes): rerun with fiberDEM -fresh to start over");
+        fs::resize_file(file, *keepBytes);
+    }
+    std::ofstream out(file, keepBytes ? std::ios::app : std::ios::trunc);
+    if (!out) throw InputError("cannot write " + file.string());
+    out << std::setprecision(12);
+    if (!keepBytes) out << header << std::flush;
+    return out;
+}
+
+} // namespace
+
+void installInterruptHandlers()
+{
+    struct sigaction action {};
+    action.sa_handler = onInterrupt;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART | SA_RESETHAND; // a second signal takes the default action: ends the process
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+}
+
+fs::path checkpointFile(const fs::path& caseDir) { return caseDir / "dem" / "checkpoint"; }
+
+std::string checkpointSceneKey(const SceneParams& scene)
+{
+    SceneParams key = scene;
+    key.checkpoint = CheckpointParams{};
+    return effectiveSceneText(key);
+}
+
 RunSummary runCase(const fs::path& caseDir, std::ostream& log, double progressSeconds)
+{
+    RunOptions options;
+    options.progressSeconds = progressSeconds;
+    return runCase(caseDir, log, options);
+}
+
+RunSummary runCase(const fs::path& caseDir, std::ostream& log, const RunOptions& options)
 {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     const SceneParams scene = readScene(caseDir);
     Engine engine(scene);
     const fs::path out = caseDir / "dem";
+    const fs::path checkpoint = checkpointFile(caseDir);
+    const std::string key = checkpointSceneKey(scene);
+
+    // A checkpoint of this scene: continue from it. Everything is checked before any output is touched.
+    std::optional<StateReader> resume;
+    if (options.fresh) fs::remove(checkpoint);
+    if (fs::exists(checkpoint)) {
+        resume.emplace(checkpoint);
+        const std::string was = resume->text("run/scene");
+        if (was != key) {
+            log << "fiberDEM: " << checkpoint.string() << " is for a different scene (first difference at "
+                << firstDifference(was, key) << "): starting from t = 0\n";
+            resume.reset();
+        }
+    }
+    long frames = 0, exitsBytes = 0, balanceBytes = 0;
+    if (resume) {
+        engine.loadState(*resume);
+        resume->getValue("run/frames", frames);
+        resume->getValue("run/exitsBytes", exitsBytes);
+        resume->getValue("run/balanceBytes", balanceBytes);
+    }
+
     fs::create_directories(out);
     const std::string sceneText = effectiveSceneText(scene);
     const std::string derived = effectivePropertiesText(engine);
     foam::writeFileAtomic(out / "effectiveProperties", derived);
-    io::FiberFileWriter writer(out / "fibers.h5", {{"scene", sceneText}, {"effectiveProperties", derived}});
+    const std::vector<std::pair<std::string, std::string>> attributes = {{"scene", sceneText}, {"effectiveProperties", derived}};
+    std::unique_ptr<io::FiberFileWriter> writer =
+        resume ? io::resumeFiberFile(out / "fibers.h5", attributes, static_cast<std::size_t>(frames))
+               : std::make_unique<io::FiberFileWriter>(out / "fibers.h5", attributes);
 
     const double dt = engine.deltaT();
     const long stepsPerWrite = std::max(1L, std::lround(scene.time.writeInterval / dt));
+    const long stepsPerCheckpoint = scene.checkpoint.interval > 0.0 ? std::max(1L, std::lround(scene.checkpoint.interval / dt)) : 0;
     // Nozzle scenes: open boundaries, dem/exits.csv (a row per fiber through the outlet) and
     // dem/balance.csv (the fiber balance at every frame).
     std::optional<NozzleBoundary> boundary;
     std::ofstream exitsFile, balanceFile;
     std::vector<ExitRecord> exits;
-    std::ostringstream pendingExits; // whole rows, written at the frames (a reader never sees half a row)
+    std::ostringstream pendingExits; // whole rows, written at frames and checkpoints (a reader never sees half a row)
     pendingExits << std::setprecision(12);
     if (scene.flow.foam()) {
         boundary.emplace(engine);
-        exitsFile.open(out / "exits.csv");
-        balanceFile.open(out / "balance.csv");
-        if (!exitsFile || !balanceFile) throw InputError("cannot write " + (out / "exits.csv").string());
-        exitsFile << std::setprecision(12) << "time,fiber,x,y,z,px,py,pz,bending,contacts,maxContactForce,wallForce\n";
-        balanceFile << std::setprecision(12) << "time,inserted,inside,exited,lost\n";
+        if (resume) boundary->loadState(*resume);
+        auto keep = [&](long bytes) { return resume ? std::optional<std::uintmax_t>(bytes) : std::nullopt; };
+        exitsFile = openTable(out / "exits.csv", "time,fiber,x,y,z,px,py,pz,bending,contacts,maxContactForce,wallForce\n",
+                              keep(exitsBytes));
+        balanceFile = openTable(out / "balance.csv", "time,inserted,inside,exited,lost\n", keep(balanceBytes));
     }
-    auto writeFrame = [&] {
-        writer.write(currentFrame(engine));
+    auto flushExits = [&] {
         if (!boundary) return;
-        const FiberBalance& b = boundary->balance();
-        balanceFile << engine.time() << ',' << b.inserted << ',' << b.inside << ',' << b.exited << ',' << b.lost << '\n';
-        balanceFile.flush();
         exitsFile << pendingExits.str();
         exitsFile.flush();
         pendingExits.str("");
     };
-    writeFrame();
+    auto writeFrame = [&] {
+        writer->write(currentFrame(engine));
+        if (!boundary) return;
+        const FiberBalance& b = boundary->balance();
+        balanceFile << engine.time() << ',' << b.inserted << ',' << b.inside << ',' << b.exited << ',' << b.lost << '\n';
+        balanceFile.flush();
+        flushExits();
+    };
+    auto lastCheckpoint = Clock::now();
+    auto writeCheckpoint = [&] {
+        flushExits();
+        StateWriter state;
+        state.putText("run/scene", key);
+        state.putValue("run/frames", static_cast<long>(writer->frameCount()));
+        state.putValue("run/exitsBytes", boundary ? static_cast<long>(exitsFile.tellp()) : 0L);
+        state.putValue("run/balanceBytes", boundary ? static_cast<long>(balanceFile.tellp()) : 0L);
+        engine.saveState(state);
+        if (boundary) boundary->saveState(state);
+        state.save(checkpoint);
+        lastCheckpoint = Clock::now();
+    };
+    if (resume) {
+        log << "fiberDEM: continuing from " << checkpoint.string() << " at step " << engine.stepIndex() << " (t = "
+            << engine.time() << " s), " << frames << " frames kept\n";
+    } else {
+        writeFrame();
+    }
+    interruptSignal = 0;
     auto lastReport = Clock::now();
-    const long total = engine.plan().steps;
-    for (long n = 1; n <= total; ++n) {
+    const long total = engine.plan().steps, first = engine.stepIndex();
+    for (long n = first + 1; n <= total; ++n) {
         engine.step();
         if (boundary) {
             exits.clear();
@@ -187,7 +303,7 @@ RunSummary runCase(const fs::path& caseDir, std::ostream& log, double progressSe
                 boundary->update(engine, exits);
             } catch (const NumericalError&) {
                 writeFrame();
-                writer.finish();
+                writer->finish();
                 throw;
             }
             for (const ExitRecord& e : exits)
@@ -197,13 +313,29 @@ RunSummary runCase(const fs::path& caseDir, std::ostream& log, double progressSe
         }
         if (n % stepsPerWrite == 0 || n == total) writeFrame();
         const auto now = Clock::now();
-        if (std::chrono::duration<double>(now - lastReport).count() >= progressSeconds) {
+        const int signal = interruptSignal;
+        if (signal != 0 || n == options.stopAfterStep) {
+            writeCheckpoint();
+            const std::size_t written = writer->frameCount();
+            writer.reset(); // finishes the .xmf and closes the file
+            std::ostringstream what;
+            what << (signal == SIGINT ? "interrupted by SIGINT" : signal == SIGTERM ? "interrupted by SIGTERM" : "stopped")
+                 << " after step " << n << " (t = " << engine.time() << " s): " << written << " frames in "
+                 << (out / "fibers.h5").string() << ", state in " << checkpoint.string()
+                 << "; run fiberDEM -case " << caseDir.string() << " again to continue";
+            throw Interrupted(what.str(), signal);
+        }
+        if (n < total && ((stepsPerCheckpoint > 0 && n % stepsPerCheckpoint == 0) ||
+                          (scene.checkpoint.wallInterval > 0.0 &&
+                           std::chrono::duration<double>(now - lastCheckpoint).count() >= scene.checkpoint.wallInterval)))
+            writeCheckpoint();
+        if (std::chrono::duration<double>(now - lastReport).count() >= options.progressSeconds) {
             const double elapsed = std::chrono::duration<double>(now - start).count();
-            const double done = static_cast<double>(n), all = static_cast<double>(total);
+            const double done = static_cast<double>(n - first), all = static_cast<double>(total - first);
             const double rate = done / elapsed;
             log << "fiberDEM: t = " << engine.time() << " s (" << std::fixed << std::setprecision(1)
-                << 100.0 * done / all << " %), " << std::setprecision(0) << rate << " steps/s, ETA "
-                << clock((all - done) / rate) << std::defaultfloat << std::setprecision(6);
+                << 100.0 * static_cast<double>(n) / static_cast<double>(total) << " %), " << std::setprecision(0) << rate
+                << " steps/s, ETA " << clock((all - done) / rate) << std::defaultfloat << std::setprecision(6);
             if (boundary) {
                 const FiberBalance& b = boundary->balance();
                 log << ", fibers: inserted " << b.inserted << " = inside " << b.inside << " + exited " << b.exited
@@ -213,10 +345,13 @@ RunSummary runCase(const fs::path& caseDir, std::ostream& log, double progressSe
             lastReport = now;
         }
     }
-    writer.finish();
+    writer->finish();
+    // The run is complete: a rerun starts over.
+    fs::remove(checkpoint);
     RunSummary sum;
     sum.steps = engine.stepIndex();
-    sum.frames = writer.frameCount();
+    sum.firstStep = first;
+    sum.frames = writer->frameCount();
     sum.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
     sum.deltaT = dt;
     sum.governing = engine.plan().governing;

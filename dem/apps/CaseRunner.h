@@ -7,12 +7,14 @@
 
 #include <filesystem>
 #include <iosfwd>
+#include <stdexcept>
 #include <string>
 
 namespace fnz::dem {
 
 struct RunSummary {
     long steps = 0;
+    long firstStep = 0; // > 0: continued from a checkpoint after this step
     std::size_t frames = 0;
     double wallSeconds = 0.0;
     double deltaT = 0.0;
@@ -26,7 +28,33 @@ io::FiberFrame currentFrame(Engine& engine);
 // The effective derived settings: layout, equivalent aspect ratio, time-step limits and which governs.
 std::string effectivePropertiesText(const Engine& engine);
 
-// `log` receives progress (at most every progressSeconds) and the summary.
+struct RunOptions {
+    double progressSeconds = 5.0; // progress lines at most this often
+    bool fresh = false;           // start at t = 0 even if dem/checkpoint exists (it is removed)
+    long stopAfterStep = -1;      // >= 0: act as if interrupted after this step (tests of the restart)
+};
+
+// The run was interrupted (SIGINT, SIGTERM or RunOptions::stopAfterStep): a checkpoint was written and
+// the output closed; rerunning the case continues from there.
+class Interrupted : public std::runtime_error {
+public:
+    Interrupted(const std::string& what, int signal) : std::runtime_error(what), signal_(signal) {}
+    int signal() const { return signal_; } // 0 for stopAfterStep
+private:
+    int signal_;
+};
+
+// SIGINT and SIGTERM interrupt runCase after the step in progress (a second signal kills at once).
+void installInterruptHandlers();
+
+// The checkpoint of a case and the text that identifies its scene (the effective scene without the
+// checkpoint settings: a checkpoint fits a scene if and only if these agree).
+std::filesystem::path checkpointFile(const std::filesystem::path& caseDir);
+std::string checkpointSceneKey(const SceneParams& scene);
+
+// `log` receives progress (at most every progressSeconds) and the summary. With dem/checkpoint present
+// (a run that was killed or interrupted), the run continues from it unless options.fresh.
+RunSummary runCase(const std::filesystem::path& caseDir, std::ostream& log, const RunOptions& options);
 RunSummary runCase(const std::filesystem::path& caseDir, std::ostream& log, double progressSeconds = 5.0);
 
 } // namespace fnz::dem

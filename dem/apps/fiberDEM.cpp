@@ -13,9 +13,12 @@ namespace {
 
 void usage(std::ostream& out)
 {
-    out << "Usage: fiberDEM [-case DIR] [-threads N] [-help]\n"
+    out << "Usage: fiberDEM [-case DIR] [-threads N] [-fresh] [-help]\n"
            "  Runs the fiber scene DIR/constant/fiberCloudProperties (default DIR: current directory),\n"
            "  writes DIR/dem/fibers.h5, DIR/dem/fibers.xmf and DIR/dem/effectiveProperties.\n"
+           "  Checkpoints go to DIR/dem/checkpoint (scene entry checkpoint { interval; wallInterval; } and on\n"
+           "  SIGINT/SIGTERM, which end the run cleanly with exit status 130/143); a run with a checkpoint\n"
+           "  of the same scene continues from it, bit for bit. -fresh: start at t = 0 (removes it).\n"
            "  -threads N: shared-memory threads (default: OMP_NUM_THREADS, else 1); results are the\n"
            "  same for every N.\n"
            "  Progress and the summary go to stderr. See dem/README.md.\n";
@@ -26,6 +29,7 @@ void usage(std::ostream& out)
 int main(int argc, char** argv)
 {
     std::string caseDir = ".";
+    fnz::dem::RunOptions options;
     try {
         // One thread unless asked for more (the machine may be shared); OMP_NUM_THREADS is honoured.
         if (!std::getenv("OMP_NUM_THREADS")) fnz::dem::setThreadCount(1);
@@ -45,6 +49,10 @@ int main(int argc, char** argv)
                 fnz::dem::setThreadCount(static_cast<int>(n));
                 continue;
             }
+            if (a == "-fresh") {
+                options.fresh = true;
+                continue;
+            }
             if (a == "-case") {
                 if (i + 1 >= argc) throw fnz::InputError("option -case needs a directory");
                 caseDir = argv[++i];
@@ -52,8 +60,12 @@ int main(int argc, char** argv)
             }
             throw fnz::InputError("unknown option '" + a + "' (see fiberDEM -help)");
         }
-        fnz::dem::runCase(caseDir, std::cerr);
+        fnz::dem::installInterruptHandlers();
+        fnz::dem::runCase(caseDir, std::cerr, options);
         return 0;
+    } catch (const fnz::dem::Interrupted& e) {
+        std::cerr << "fiberDEM: " << e.what() << "\n";
+        return 128 + e.signal();
     } catch (const fnz::InputError& e) {
         std::cerr << "fiberDEM: error: " << e.what() << "\n";
         return 1;

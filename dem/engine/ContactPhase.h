@@ -9,6 +9,7 @@
 #include "NeighborList.h"
 #include "PlaneWall.h"
 #include "SceneParams.h"
+#include "StateArchive.h"
 
 #include <Eigen/Core>
 
@@ -60,6 +61,9 @@ public:
     // After spheres were removed or reordered: oldToNew[k] is the new index of old sphere k (-1: gone).
     // Histories follow their spheres; the next step rebuilds the lists.
     void remap(const std::vector<int>& oldToNew);
+    // Checkpoints: lists, histories and the staleness state, exactly (Engine::saveState).
+    void saveState(StateWriter& out) const;
+    void loadState(const StateReader& in);
 
     // Per-sphere results of the last compute: touching sphere-sphere contacts, those new this step, the
     // largest pair force (N) and the summed wall force.
@@ -75,6 +79,8 @@ public:
     const ContactParams& wallParams() const { return wallParams_; }
 
 private:
+    // The checkpointed members, for saveState (Self const) and loadState.
+    template <class Self, class IO> static void stateFields(Self& self, const IO& io);
     ContactParams pair_, wallParams_;
     // The mesh wall as a local plane at the closest point to x (normal into the fluid; a centre beyond the
     // wall gets the overlap a + distance).

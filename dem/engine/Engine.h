@@ -9,6 +9,7 @@
 #include "RigidFiber.h"
 #include "SceneParams.h"
 #include "Seeding.h"
+#include "StateArchive.h"
 #include "TimeStepPlan.h"
 
 #include <Eigen/Core>
@@ -91,8 +92,18 @@ public:
     int insertFiber(const Eigen::Vector3d& centre, const Eigen::Quaterniond& attitude);
     void removeFibers(const std::vector<int>& fibers);
 
+    // Checkpoints (dem/README.md, "Checkpoints and restart"): every array of the state that later steps
+    // read (store, time, integrator history, flow hints, neighbour lists and contact histories, the
+    // implicit solver's Jacobian states), saved as exact bytes. An engine built from the same scene and
+    // loaded continues bit for bit like the saved one. loadState throws InputError naming the file if the
+    // checkpoint does not fit the scene.
+    void saveState(StateWriter& out) const;
+    void loadState(const StateReader& in);
+
 private:
     struct Workspace;
+    // The checkpointed members, for saveState (Self const) and loadState.
+    template <class Self, class IO> static void stateFields(Self& self, const IO& io);
 
     void dragCoefficients();
     void wrapPeriodic();
@@ -104,6 +115,8 @@ private:
     void stepElasticImplicit();
     // Newton iterations used, or -1 if the iteration failed (the fiber's state is then untouched).
     int solveImplicitFiber(int fiber, double t0, double dt, double beta, bool bdf2);
+    // Factorises the Jacobian of the fiber at the state recorded in its cache; false if that fails.
+    bool factorizeImplicitFiber(int fiber);
     void solveNewtonCorrection(int fiber, int count);
     void checkBreakage();
     void watchdog();

@@ -52,7 +52,11 @@ struct Engine::Workspace {
     // Q K Q^T for its rigid rotation Q since the build, so residuals are rotated back before solving.
     struct Implicit {
         Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
-        std::vector<Eigen::Vector3d> builtAt; // sphere positions when the Jacobian was built
+        // The state the Jacobian was built at (positions, rotations, drag coefficients): what the
+        // factorisation is rebuilt from after a restart (Engine::loadState).
+        std::vector<Eigen::Vector3d> builtX;
+        std::vector<Eigen::Matrix3d> builtR;
+        std::vector<double> builtSp, builtCr;
         double betaDt = 0.0;
         bool valid = false;
     };

@@ -160,28 +160,12 @@ int Engine::solveImplicitFiber(int n, double t0, double dt, double beta, bool bd
         }
         if (!w.residual.allFinite()) return -1;
         if (!cache.valid || cache.betaDt != betaDt || sinceBuild >= jacobianReuseIterations) {
-            // J = diag(Sp, Cr) + beta dt K; the flow-gradient part of the Jacobian (beta dt Sp L, below
-            // one since the flow limit bounds dt) is left to the iteration.
-            const Eigen::SparseMatrix<double> K = fiberStiffness(store_, n, w.cfg);
-            std::vector<Eigen::Triplet<double>> t;
-            t.reserve(static_cast<std::size_t>(K.nonZeros()) + dofs);
-            for (int col = 0; col < K.outerSize(); ++col)
-                for (Eigen::SparseMatrix<double>::InnerIterator e(K, col); e; ++e)
-                    if (!fixed_[first + e.row() / 6] && !fixed_[first + e.col() / 6])
-                        t.emplace_back(e.row(), e.col(), betaDt * e.value());
-            for (int k = 0; k < count; ++k)
-                for (int c = 0; c < 6; ++c)
-                    t.emplace_back(6 * k + c, 6 * k + c, fixed_[first + k] ? 1.0 : c < 3 ? Sp_[first + k] : Cr_[first + k]);
-            Eigen::SparseMatrix<double> J(dofs, dofs);
-            J.setFromTriplets(t.begin(), t.end());
-            cache.solver.compute(J);
-            if (cache.solver.info() != Eigen::Success) {
-                cache.valid = false;
-                return -1;
-            }
-            cache.valid = true;
+            cache.builtX.assign(w.cfg.x.begin(), w.cfg.x.begin() + count);
+            cache.builtR.assign(w.cfg.R.begin(), w.cfg.R.begin() + count);
+            cache.builtSp.assign(Sp_.begin() + first, Sp_.begin() + first + count);
+            cache.builtCr.assign(Cr_.begin() + first, Cr_.begin() + first + count);
             cache.betaDt = betaDt;
-            cache.builtAt.assign(w.cfg.x.begin(), w.cfg.x.begin() + count);
+            if (!factorizeImplicitFiber(n)) return -1;
             sinceBuild = 0;
 #ifdef _OPENMP
 #pragma omp atomic
@@ -223,6 +207,30 @@ int Engine::solveImplicitFiber(int n, double t0, double dt, double beta, bool bd
     return -1;
 }
 
+bool Engine::factorizeImplicitFiber(int n)
+{
+    // J = diag(Sp, Cr) + beta dt K at the state recorded in the cache; the flow-gradient part of the
+    // Jacobian (beta dt Sp L, below one since the flow limit bounds dt) is left to the iteration.
+    Workspace::Implicit& cache = *work_->implicit[n];
+    const int first = store_.fibers.firstSphere[n], count = store_.fibers.sphereCount[n], dofs = 6 * count;
+    const FiberConfiguration at{cache.builtX, cache.builtR};
+    const Eigen::SparseMatrix<double> K = fiberStiffness(store_, n, at);
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(static_cast<std::size_t>(K.nonZeros()) + dofs);
+    for (int col = 0; col < K.outerSize(); ++col)
+        for (Eigen::SparseMatrix<double>::InnerIterator e(K, col); e; ++e)
+            if (!fixed_[first + e.row() / 6] && !fixed_[first + e.col() / 6])
+                t.emplace_back(e.row(), e.col(), cache.betaDt * e.value());
+    for (int k = 0; k < count; ++k)
+        for (int c = 0; c < 6; ++c)
+            t.emplace_back(6 * k + c, 6 * k + c, fixed_[first + k] ? 1.0 : c < 3 ? cache.builtSp[k] : cache.builtCr[k]);
+    Eigen::SparseMatrix<double> J(dofs, dofs);
+    J.setFromTriplets(t.begin(), t.end());
+    cache.solver.compute(J);
+    cache.valid = cache.solver.info() == Eigen::Success;
+    return cache.valid;
+}
+
 void Engine::solveNewtonCorrection(int n, int count)
 {
     // J delta = -r with J = D + beta dt K, D = diag(Sp, Cr). K annihilates the fiber's rigid motions
@@ -236,7 +244,7 @@ void Engine::solveNewtonCorrection(int n, int count)
     for (int k = 0; k < count; ++k) c += w.cfg.x[k];
     c /= count;
     auto D = [&](int dof) { return dof % 6 < 3 ? Sp_[first + dof / 6] : Cr_[first + dof / 6]; };
-    const Matrix3d Q = bestFitRotation(work_->implicit[n]->builtAt, std::span<const Vector3d>(w.cfg.x.data(), count));
+    const Matrix3d Q = bestFitRotation(work_->implicit[n]->builtX, std::span<const Vector3d>(w.cfg.x.data(), count));
     auto solveRotated = [&] {
         for (int b = 0; b < 2 * count; ++b) w.residual.segment<3>(3 * b) = Q.transpose() * w.residual.segment<3>(3 * b);
         w.delta = work_->implicit[n]->solver.solve(-w.residual);

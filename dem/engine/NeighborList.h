@@ -4,6 +4,7 @@
 #pragma once
 
 #include "Domain.h"
+#include "StateArchive.h"
 
 #include <Eigen/Core>
 
@@ -35,8 +36,13 @@ public:
     const PairList& pairs() const { return pairs_; }
     double skin() const { return skin_; }
     long builds() const { return builds_; }
+    // Checkpoints: the pairs of the last build (Engine::saveState).
+    void saveState(StateWriter& out) const;
+    void loadState(const StateReader& in);
 
 private:
+    // The checkpointed members, for saveState (Self const) and loadState.
+    template <class Self, class IO> static void stateFields(Self& self, const IO& io);
     Domain domain_;
     double skin_ = 0.0;
     PairList pairs_;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "Engine.h"
+#include "StateArchive.h"
 
 #include <Eigen/Core>
 
@@ -44,8 +45,13 @@ public:
 
     const FiberBalance& balance() const { return balance_; }
     double inflowRate() const { return rate_; } // fibers/s (0 without inflow)
+    // Checkpoints: the balance, the inflow owed and its random-number state.
+    void saveState(StateWriter& out) const;
+    void loadState(const StateReader& in);
 
 private:
+    // The checkpointed members, for saveState (Self const) and loadState.
+    template <class Self, class IO> static void stateFields(Self& self, const IO& io);
     void insertInflow(Engine& engine);
 
     FiberBalance balance_;

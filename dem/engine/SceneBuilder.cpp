@@ -29,6 +29,48 @@ FiberTemplate fiberTemplate(const SceneParams& scene)
     return t;
 }
 
+namespace {
+
+// The entry that places fiber n of the scene's placements (the single-fiber form names fibers/centre).
+std::string placementEntry(const SceneParams& scene, std::size_t n)
+{
+    const std::vector<FiberPlacement>& p = scene.fibers.placements;
+    const bool single = p.size() == 1 && p[0].name == "fiber0";
+    return single ? std::string("fibers/centre") : "fibers/placement/" + p[n].name + "/centre";
+}
+
+// Placed fibers must start where the run can carry them: inside the plane walls, and (with contacts) not
+// overlapping each other by more than contacts/maxOverlap (the bound the time step is planned for).
+void checkPlacements(const SceneParams& scene, const ParticleStore& s)
+{
+    const SphereArrays& sp = s.spheres;
+    auto fail = [&](int fiber, const std::string& what) {
+        throw InputError(locate(scene.file.string(), 0, "entry '" + placementEntry(scene, static_cast<std::size_t>(fiber)) + "': " + what));
+    };
+    const Domain& d = scene.domain;
+    if (d.box && d.walls)
+        for (std::size_t k = 0; k < sp.size(); ++k)
+            if (sp.x[k].z() - sp.radius[k] < d.lo.z() || sp.x[k].z() + sp.radius[k] > d.hi.z())
+                fail(sp.fiber[k], "a sphere of the fiber reaches z = " + foam::formatNumber(sp.x[k].z()) + " +- " +
+                                      foam::formatNumber(sp.radius[k]) + " m, outside the walls of the domain box (z from " +
+                                      foam::formatNumber(d.lo.z()) + " to " + foam::formatNumber(d.hi.z()) +
+                                      " m, domain/min and domain/max)");
+    if (!scene.physics.contacts) return;
+    const double limit = scene.contacts.maxOverlap * scene.fibers.layout.sphereDiameter;
+    for (std::size_t i = 0; i < sp.size(); ++i)
+        for (std::size_t j = i + 1; j < sp.size(); ++j) {
+            if (sp.fiber[i] == sp.fiber[j]) continue;
+            const double overlap = sp.radius[i] + sp.radius[j] - d.minimumImage(sp.x[j] - sp.x[i]).norm();
+            if (overlap > limit)
+                fail(sp.fiber[j], "the fiber overlaps the one placed by '" + placementEntry(scene, static_cast<std::size_t>(sp.fiber[i])) +
+                                      "' by " + foam::formatNumber(overlap / scene.fibers.layout.sphereDiameter) +
+                                      " sphere diameters, more than contacts/maxOverlap " +
+                                      foam::formatNumber(scene.contacts.maxOverlap) + ": place the fibers apart");
+        }
+}
+
+} // namespace
+
 ParticleStore buildStore(const SceneParams& scene, SeedingResult* seeding)
 {
     const FiberTemplate t = fiberTemplate(scene);
@@ -47,15 +89,15 @@ ParticleStore buildStore(const SceneParams& scene, SeedingResult* seeding)
             if (foam)
                 for (const Vector3d& offset : t.offsets)
                     if (!foam->inside(place.centre + q * offset)) {
-                        const bool single = scene.fibers.placements.size() == 1 && place.name == "fiber0";
                         throw InputError(locate(scene.file.string(), 0,
-                                                "entry '" + (single ? std::string("fibers/centre") : "fibers/placement/" + place.name + "/centre") +
+                                                "entry '" + placementEntry(scene, s.fibers.size()) +
                                                     "': a sphere of the fiber at centre (" + foam::formatNumber(place.centre.x()) + " " +
                                                     foam::formatNumber(place.centre.y()) + " " + foam::formatNumber(place.centre.z()) +
                                                     ") is outside the mesh of the flow case " + foam->settings().caseDir.string()));
                     }
             addFiber(s, t, place.centre, q, place.velocity);
         }
+        checkPlacements(scene, s);
     }
     updateFiberObservables(s, scene.fibers.bentTolerance);
     return s;

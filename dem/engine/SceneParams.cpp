@@ -387,7 +387,7 @@ void checkSuspension(const Dictionary& d, const SceneParams& s)
 
 SceneParams parseScene(const Dictionary& d)
 {
-    d.requireOnly({"flow", "fluid", "fibers", "time", "physics", "contacts", "domain"});
+    d.requireOnly({"flow", "fluid", "fibers", "time", "physics", "contacts", "domain", "checkpoint"});
     SceneParams s;
     s.file = d.file();
     s.flow = parseFlow(d.subDict("flow"));
@@ -405,6 +405,13 @@ SceneParams parseScene(const Dictionary& d)
     s.domain = parseDomain(d.findDict("domain"), s.physics);
     if (s.flow.foam()) s.domain.walls = false; // the walls are the mesh's
     checkSuspension(d, s);
+    if (d.found("checkpoint") && !d.isDict("checkpoint"))
+        d.fail("checkpoint", "expected a sub-dictionary { interval ...; wallInterval ...; }");
+    if (const Dictionary* c = d.findDict("checkpoint")) {
+        c->requireOnly({"interval", "wallInterval"});
+        if (c->found("interval")) s.checkpoint.interval = c->getNonNegative("interval");
+        if (c->found("wallInterval")) s.checkpoint.wallInterval = c->getNonNegative("wallInterval");
+    }
     if (s.fibers.bondType == BondType::truss && s.time.scheme != TimeScheme::euler &&
         s.time.scheme != TimeScheme::exponential)
         d.subDict("fibers").subDict("bonds").fail(
@@ -513,6 +520,8 @@ std::string effectiveSceneText(const SceneParams& s)
         w.endDict().endDict();
     }
     if (s.domain.box) w.beginDict("domain").entry("min", s.domain.lo).entry("max", s.domain.hi).endDict();
+    w.beginDict("checkpoint").entry("interval", s.checkpoint.interval).entry("wallInterval", s.checkpoint.wallInterval);
+    w.endDict();
     return w.str();
 }
 

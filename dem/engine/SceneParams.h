@@ -101,6 +101,13 @@ struct TimeParams {
     double maxSteps = 0.0;         // refuse runs needing more steps
 };
 
+// Checkpoints of a run (dem/checkpoint, dem/README.md "Checkpoints and restart"); a checkpoint is also
+// written when the run is interrupted by SIGINT or SIGTERM.
+struct CheckpointParams {
+    double interval = 0.0;       // s of simulated time between checkpoints (0: none by simulated time)
+    double wallInterval = 300.0; // s of wall time between checkpoints (0: none by wall time)
+};
+
 struct SceneParams {
     std::filesystem::path file; // for messages
     Flow flow;
@@ -110,6 +117,7 @@ struct SceneParams {
     PhysicsSwitches physics;
     Domain domain;
     ContactSettings contacts; // used when physics/contacts or physics/walls is on
+    CheckpointParams checkpoint;
 };
 
 // Validates the whole dictionary; throws fnz::InputError naming file, line, entry, value and expectation.

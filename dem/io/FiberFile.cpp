@@ -181,6 +181,40 @@ void FiberFileWriter::write(const FiberFrame& fr)
     }
 }
 
+std::unique_ptr<FiberFileWriter> resumeFiberFile(const fs::path& file,
+                                                 const std::vector<std::pair<std::string, std::string>>& attributes,
+                                                 std::size_t keepFrames)
+{
+    fs::path old = file;
+    old += ".old";
+    std::error_code ec;
+    if (!fs::exists(old)) {
+        if (!fs::exists(file))
+            throw InputError(file.string() + ": missing: the checkpoint continues a run whose frames were here");
+        fs::rename(file, old, ec);
+        if (ec) throw InputError(file.string() + ": cannot move it aside for the restart: " + ec.message());
+    }
+    auto restore = [&] {
+        fs::remove(file, ec);
+        fs::rename(old, file, ec);
+    };
+    try {
+        const FiberFileReader reader(old);
+        if (reader.frameCount() < keepFrames)
+            throw InputError(file.string() + ": holds " + std::to_string(reader.frameCount()) +
+                             " complete frames, the checkpoint continues after frame " + std::to_string(keepFrames) +
+                             ": rerun with fiberDEM -fresh to start over");
+        auto writer = std::make_unique<FiberFileWriter>(file, attributes);
+        for (std::size_t k = 0; k < keepFrames; ++k) writer->write(reader.frame(k, true));
+        writer->finish();
+        fs::remove(old, ec);
+        return writer;
+    } catch (...) {
+        restore();
+        throw;
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Reader
 
@@ -197,7 +231,11 @@ FiberFileReader::FiberFileReader(const fs::path& file) : impl_(new Impl)
         h5::silenceErrorStack();
         if (!fs::exists(file)) throw std::runtime_error("file not found");
         if (H5Fis_hdf5(file.c_str()) <= 0) throw std::runtime_error("not an HDF5 file");
-        impl_->h5 = h5::Handle(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "file");
+        const hid_t id = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+        if (id < 0)
+            throw std::runtime_error("HDF5 cannot open it: the file is truncated or damaged (cut short by a full disk, "
+                                     "a copy or a crash); rerun fiberDEM for this case");
+        impl_->h5 = h5::Handle(id, H5Fclose, "file");
         const hid_t root = impl_->h5.id();
         if (!h5::hasAttribute(root, "format") || h5::stringAttribute(root, "format") != fiberFileFormat)
             throw std::runtime_error(std::string("not a fiber-nozzle fiber file (root attribute 'format' is not '") +

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -76,6 +77,15 @@ private:
     struct Impl;
     Impl* impl_;
 };
+
+// Restart of a run (dem/README.md, "Checkpoints and restart"): moves <file> aside to <file>.old (unless an
+// interrupted earlier restart left one: that is the original), creates <file> afresh and copies the first
+// keepFrames complete frames of the old file into it; the .old file is removed once the copy is complete,
+// so a kill at any moment loses nothing. Throws fnz::InputError naming the file (and puts it back) if it
+// holds fewer complete frames.
+std::unique_ptr<FiberFileWriter> resumeFiberFile(const std::filesystem::path& file,
+                                                 const std::vector<std::pair<std::string, std::string>>& attributes,
+                                                 std::size_t keepFrames);
 
 // Name and version stored in the root attributes "format" and "formatVersion".
 inline constexpr const char* fiberFileFormat = "fiber-nozzle fibers";

@@ -127,19 +127,19 @@ TEST_CASE("fiberDEM killed at random moments leaves a readable fibers.h5", "[rel
     CHECK(killedWithFrames >= 5);
 }
 
-// SIGINT/SIGTERM should end the run like its end: the frames so far written and closed (h5dump reads
-// the file), the .xmf companion listing them, a message and a non-zero exit (issue 7). fiberDEM has
-// no handler yet (dem/apps, reported to the lead), so this is expected to fail until it gets one.
-// The random kills above also found files our reader reads but h5dump refuses ("internal error",
-// about 1 kill in 20: HDF5 metadata of the frame being written): WARNed there, required here.
-TEST_CASE("SIGTERM and SIGINT close the output cleanly", "[reliability][kill][!mayfail]")
+// SIGINT/SIGTERM end the run like its end: a checkpoint, the frames so far written and closed (h5dump
+// reads the file), the .xmf companion listing them, a message and the exit status 128 + signal.
+TEST_CASE("SIGTERM and SIGINT close the output cleanly", "[reliability][kill]")
 {
     for (int signal : {SIGTERM, SIGINT}) {
         TempDir dir("reliability-term");
         writeScene(dir.path(), longScene());
         const int status = runAndKill(dir.path(), signal, std::chrono::milliseconds(1500));
         INFO("signal " << signal << ": wait status " << status << "\nlog:\n" << readText(dir / "log"));
-        CHECK(WIFEXITED(status));
+        REQUIRE(WIFEXITED(status));
+        CHECK(WEXITSTATUS(status) == 128 + signal);
+        CHECK_THAT(readText(dir / "log"), Catch::Contains("interrupted by SIG") && Catch::Contains("again to continue"));
+        CHECK(fs::exists(dir / "dem/checkpoint"));
         const KillOutcome o = check(dir.path(), status, true);
         REQUIRE(o.frames > 0);
         const std::string xmf = readText(dir / "dem/fibers.xmf");
@@ -149,4 +149,75 @@ TEST_CASE("SIGTERM and SIGINT close the output cleanly", "[reliability][kill][!m
         for (std::size_t at = xmf.find("<Time "); at != std::string::npos; at = xmf.find("<Time ", at + 1)) ++times;
         CHECK(times == 2 * o.frames);
     }
+}
+
+namespace {
+
+// A small sheared suspension (seeded fibers, contacts with friction, walls, periodic x and y) that runs
+// for a few seconds, with a frame every 20 steps and a checkpoint every 7 steps.
+std::string restartScene()
+{
+    return "flow { type simpleShear; shearRate 10; }\n"
+           "fluid { mu 1000; rho 0; }\n"
+           "fibers { model rigid; aspectRatio 5.67; volumeFraction 0.15; seed 11; }\n"
+           "domain { min (0 0 -5e-05); max (1.2e-04 1.2e-04 5e-05); }\n"
+           "contacts { youngsModulus 1e9; maxOverlap 0.3; friction 0.5; }\n"
+           "time { endTime 0.06; writeInterval 0.003; deltaT auto; }\n"
+           "physics { contacts on; walls on; periodic on; }\n"
+           "checkpoint { interval 0.001; wallInterval 0; }\n";
+}
+
+std::vector<fnz::io::FiberFrame> allFrames(const fs::path& c)
+{
+    const fnz::io::FiberFileReader reader(c / "dem/fibers.h5");
+    std::vector<fnz::io::FiberFrame> out;
+    for (std::size_t k = 0; k < reader.frameCount(); ++k) out.push_back(reader.frame(k, true));
+    return out;
+}
+
+} // namespace
+
+// Restart (issue 7): after SIGKILL, SIGTERM or SIGINT at a random moment the next `fiberDEM -case DIR`
+// continues from the last checkpoint, and the finished run's frames equal an uninterrupted run's, bit for bit.
+TEST_CASE("fiberDEM killed at random moments and rerun gives the uninterrupted result", "[reliability][kill][restart]")
+{
+    TempDir whole("reliability-whole");
+    writeScene(whole.path(), restartScene());
+    const auto start = std::chrono::steady_clock::now();
+    const CommandResult ref = runLimited("fiberDEM -case " + whole.path().string(), 300);
+    const auto runTime = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start);
+    REQUIRE(ref.status == 0);
+    const std::vector<fnz::io::FiberFrame> expected = allFrames(whole.path());
+    REQUIRE(expected.size() == 21);
+
+    const unsigned seed = std::random_device{}();
+    std::mt19937 rng(seed);
+    // Kills within the first 80 % of an uninterrupted run's duration (most of them land in the step loop).
+    std::uniform_int_distribution<long> ms(50, std::max(100L, static_cast<long>(0.8 * double(runTime.count()))));
+    INFO("random seed " << seed << ", uninterrupted run " << runTime.count() << " ms");
+    int continued = 0;
+    for (int signal : {SIGKILL, SIGKILL, SIGTERM, SIGINT}) {
+        TempDir dir("reliability-restart");
+        writeScene(dir.path(), restartScene());
+        const auto delay = std::chrono::milliseconds(ms(rng));
+        INFO("signal " << signal << " after " << delay.count() << " ms");
+        runAndKill(dir.path(), signal, delay);
+        const CommandResult rerun = runLimited("fiberDEM -case " + dir.path().string(), 300);
+        INFO("rerun:\n" << rerun.output);
+        REQUIRE(rerun.status == 0);
+        if (rerun.output.find("continuing from") != std::string::npos) ++continued;
+        const std::vector<fnz::io::FiberFrame> got = allFrames(dir.path());
+        REQUIRE(got.size() == expected.size());
+        for (std::size_t k = 0; k < got.size(); ++k) {
+            INFO("frame " << k);
+            CHECK(got[k].step == expected[k].step);
+            CHECK(got[k].position == expected[k].position);
+            CHECK(got[k].velocity == expected[k].velocity);
+            CHECK(got[k].angularVelocity == expected[k].angularVelocity);
+            CHECK(got[k].contactForce == expected[k].contactForce);
+        }
+        CHECK_FALSE(fs::exists(dir / "dem/checkpoint"));
+    }
+    // A kill before the first checkpoint starts over; most kills come later.
+    CHECK(continued >= 2);
 }

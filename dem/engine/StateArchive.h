@@ -1,0 +1,127 @@
+// Binary archive of named arrays for fiberDEM checkpoints (dem/checkpoint): exact bytes of every value,
+// so a restarted run continues bit for bit. Written to a temporary file, synced and renamed (a kill
+// leaves the previous checkpoint or the new one, never half of one); a checksum catches anything else.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace fnz::dem {
+
+struct BondReference;
+struct BondStiffness;
+struct BondStress;
+
+// Types stored as their bytes: arithmetic values and the fixed-size Eigen types (and aggregates of them)
+// that the engine keeps in its arrays. Eigen's types are not formally trivially copyable but hold their
+// coefficients inline and nothing else.
+template <class T> inline constexpr bool storedAsBytes = std::is_arithmetic_v<T>;
+template <> inline constexpr bool storedAsBytes<Eigen::Vector3d> = true;
+template <> inline constexpr bool storedAsBytes<Eigen::Quaterniond> = true;
+template <> inline constexpr bool storedAsBytes<Eigen::Matrix3d> = true;
+template <> inline constexpr bool storedAsBytes<BondReference> = true;
+template <> inline constexpr bool storedAsBytes<BondStiffness> = true;
+template <> inline constexpr bool storedAsBytes<BondStress> = true;
+
+class StateWriter {
+public:
+    template <class T> void put(const std::string& name, const std::vector<T>& v)
+    {
+        static_assert(storedAsBytes<T>);
+        block(name, sizeof(T), v.size(), v.data());
+    }
+    template <class T> void putValue(const std::string& name, const T& v)
+    {
+        static_assert(storedAsBytes<T>);
+        block(name, sizeof(T), 1, &v);
+    }
+    void putText(const std::string& name, const std::string& text) { block(name, 1, text.size(), text.data()); }
+
+    // Writes the archive to `file` atomically (temporary file, fsync, rename).
+    void save(const std::filesystem::path& file) const;
+    std::size_t bytes() const { return data_.size(); }
+
+private:
+    void block(const std::string& name, std::size_t elementSize, std::size_t count, const void* data);
+    std::string data_;
+};
+
+class StateReader {
+public:
+    // Throws fnz::InputError naming the file if it is missing, not a checkpoint, truncated or corrupt.
+    explicit StateReader(const std::filesystem::path& file);
+
+    bool has(const std::string& name) const { return blocks_.count(name) > 0; }
+    template <class T> void get(const std::string& name, std::vector<T>& v) const
+    {
+        static_assert(storedAsBytes<T>);
+        const Block& b = find(name, sizeof(T));
+        v.resize(b.count);
+        if (b.count > 0) std::memcpy(static_cast<void*>(v.data()), data_.data() + b.offset, b.count * sizeof(T));
+    }
+    template <class T> void getValue(const std::string& name, T& v) const
+    {
+        static_assert(storedAsBytes<T>);
+        const Block& b = find(name, sizeof(T));
+        if (b.count != 1) fail("entry '" + name + "' holds " + std::to_string(b.count) + " values, expected one");
+        std::memcpy(static_cast<void*>(&v), data_.data() + b.offset, sizeof(T));
+    }
+    std::string text(const std::string& name) const;
+    const std::filesystem::path& file() const { return file_; }
+    [[noreturn]] void fail(const std::string& what) const;
+
+private:
+    struct Block {
+        std::size_t elementSize = 0, count = 0, offset = 0;
+    };
+    const Block& find(const std::string& name, std::size_t elementSize) const;
+    std::filesystem::path file_;
+    std::string data_;
+    std::map<std::string, Block> blocks_;
+};
+
+// Adapters that let one list of fields serve both directions: a class's fields(self, io) calls
+// io("name", member) for every member, with a StateSaver (self const) or a StateLoader.
+class StateSaver {
+public:
+    StateSaver(StateWriter& out, std::string prefix) : out_(out), prefix_(std::move(prefix)) {}
+    template <class T> void operator()(const std::string& name, const std::vector<T>& v) const { out_.put(prefix_ + name, v); }
+    template <class T>
+        requires storedAsBytes<T>
+    void operator()(const std::string& name, const T& v) const
+    {
+        out_.putValue(prefix_ + name, v);
+    }
+
+private:
+    StateWriter& out_;
+    std::string prefix_;
+};
+
+class StateLoader {
+public:
+    StateLoader(const StateReader& in, std::string prefix) : in_(in), prefix_(std::move(prefix)) {}
+    template <class T> void operator()(const std::string& name, std::vector<T>& v) const { in_.get(prefix_ + name, v); }
+    template <class T>
+        requires storedAsBytes<T>
+    void operator()(const std::string& name, T& v) const
+    {
+        in_.getValue(prefix_ + name, v);
+    }
+
+private:
+    const StateReader& in_;
+    std::string prefix_;
+};
+
+
+} // namespace fnz::dem

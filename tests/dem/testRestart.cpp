@@ -1,0 +1,271 @@
+// Checkpoints and restart (issue 7): an engine saved mid-run and loaded into a new engine of the same
+// scene continues bit for bit like the uninterrupted one (rigid and elastic suspensions with contact
+// histories, walls and periodic images, implicit fibers with their Jacobians, inertial fibers); runCase
+// interrupted and rerun writes the same frames, exits and balance as one uninterrupted run; checkpoints
+// of another scene, corrupt checkpoints and -fresh.
+#include "CaseRunner.h"
+#include "DemTestSupport.h"
+#include "FiberFile.h"
+#include "InputError.h"
+#include "NozzleTestSupport.h"
+#include "Parallel.h"
+#include "TestSupport.h"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using Catch::Contains;
+using namespace fnz::test;
+using Eigen::Vector3d;
+namespace fs = std::filesystem;
+namespace dem = fnz::dem;
+
+namespace {
+
+// A sheared suspension between walls, periodic in x and y (the shear cell of foam-cases/shearCell, small).
+std::string cell(const std::string& fibers, const std::string& time, double endTime, double fraction = 0.15,
+                 double shearRate = 10.0)
+{
+    std::ostringstream s;
+    s.precision(17);
+    s << "flow { type simpleShear; shearRate " << shearRate << "; }\nfluid { mu 1000; rho 0; }\n"
+      << "fibers { " << fibers << " volumeFraction " << fraction << "; seed 7; }\n"
+      << "domain { min (0 0 -4e-05); max (1e-04 1e-04 4e-05); }\n"
+      << "contacts { youngsModulus 1e9; maxOverlap 0.3; friction 0.5; }\n"
+      << "time { endTime " << endTime << "; writeInterval " << endTime / 4 << "; deltaT auto; " << time << " }\n"
+      << "physics { contacts on; walls on; periodic on; }\n";
+    return s.str();
+}
+
+// Every array of the store, compared exactly.
+void requireSameState(const dem::Engine& a, const dem::Engine& b)
+{
+    const dem::ParticleStore &x = a.store(), &y = b.store();
+    CHECK(a.stepIndex() == b.stepIndex());
+    CHECK(a.time() == b.time());
+    CHECK(x.spheres.x == y.spheres.x);
+    CHECK(x.spheres.v == y.spheres.v);
+    CHECK(x.spheres.omega == y.spheres.omega);
+    bool sameQ = x.spheres.q.size() == y.spheres.q.size();
+    for (std::size_t k = 0; sameQ && k < x.spheres.q.size(); ++k) sameQ = x.spheres.q[k].coeffs() == y.spheres.q[k].coeffs();
+    CHECK(sameQ);
+    CHECK(x.fibers.id == y.fibers.id);
+    CHECK(x.fibers.centroid == y.fibers.centroid);
+    CHECK(x.fibers.p == y.fibers.p);
+    CHECK(x.fibers.V == y.fibers.V);
+    CHECK(x.fibers.Omega == y.fibers.Omega);
+    CHECK(x.fibers.contactEvents == y.fibers.contactEvents);
+    CHECK(x.fibers.maxContactForce == y.fibers.maxContactForce);
+    CHECK(x.bonds.broken == y.bonds.broken);
+    CHECK(a.contactForce() == b.contactForce());
+    CHECK(a.contactStats().neighborBuilds == b.contactStats().neighborBuilds);
+    CHECK(a.stats().jacobianBuilds == b.stats().jacobianBuilds);
+    CHECK(a.stats().newtonIterations == b.stats().newtonIterations);
+}
+
+// Runs the scene uninterrupted, and again saved after `stop` steps into a file and continued in a new
+// engine; both must agree exactly at the end. The run must really exercise what the checkpoint carries.
+void requireBitForBitRestart(const std::string& text, double stopFraction, int threadsAfter = 1)
+{
+    TempDir dir("dem-restart");
+    const dem::SceneParams scene = sceneFromText(text);
+    dem::Engine whole(scene);
+    const long total = whole.plan().steps, stop = std::lround(stopFraction * static_cast<double>(total));
+    INFO("steps " << total << ", saved after " << stop);
+    REQUIRE(total >= 20);
+    dem::Engine first(scene);
+    for (long n = 0; n < stop; ++n) first.step();
+    // Touching pairs with tangential history at the checkpoint, and neighbour lists rebuilt after it.
+    CHECK(first.contactStats().touchingPairs > 0);
+    const long buildsAtStop = first.contactStats().neighborBuilds;
+    dem::StateWriter state;
+    first.saveState(state);
+    state.save(dir / "checkpoint");
+
+    for (long n = 0; n < total; ++n) whole.step();
+    CHECK(whole.contactStats().neighborBuilds > buildsAtStop);
+
+    dem::setThreadCount(threadsAfter);
+    dem::Engine resumed(scene);
+    resumed.loadState(dem::StateReader(dir / "checkpoint"));
+    CHECK(resumed.stepIndex() == stop);
+    for (long n = stop; n < total; ++n) resumed.step();
+    dem::setThreadCount(1);
+    requireSameState(whole, resumed);
+}
+
+std::vector<fnz::io::FiberFrame> frames(const fs::path& c)
+{
+    const fnz::io::FiberFileReader reader(c / "dem/fibers.h5");
+    std::vector<fnz::io::FiberFrame> out;
+    for (std::size_t k = 0; k < reader.frameCount(); ++k) out.push_back(reader.frame(k, true));
+    return out;
+}
+
+void requireSameFrames(const std::vector<fnz::io::FiberFrame>& a, const std::vector<fnz::io::FiberFrame>& b)
+{
+    REQUIRE(a.size() == b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        INFO("frame " << k);
+        CHECK(a[k].time == b[k].time);
+        CHECK(a[k].step == b[k].step);
+        CHECK(a[k].fiberId == b[k].fiberId);
+        CHECK(a[k].position == b[k].position);
+        CHECK(a[k].velocity == b[k].velocity);
+        CHECK(a[k].angularVelocity == b[k].angularVelocity);
+        CHECK(a[k].orientation == b[k].orientation);
+        CHECK(a[k].contacts == b[k].contacts);
+        CHECK(a[k].contactForce == b[k].contactForce);
+        CHECK(a[k].wallForce == b[k].wallForce);
+        CHECK(a[k].sphereContactForce == b[k].sphereContactForce);
+        CHECK(a[k].bondState == b[k].bondState);
+    }
+}
+
+// runCase stopped after each of `stops` (as a signal would stop it) and rerun until it completes.
+void runInterrupted(const fs::path& c, const std::vector<long>& stops, std::ostringstream& log)
+{
+    for (long stop : stops) {
+        dem::RunOptions o;
+        o.stopAfterStep = stop;
+        CHECK_THROWS_AS(dem::runCase(c, log, o), dem::Interrupted);
+        CHECK(fs::exists(dem::checkpointFile(c)));
+    }
+    dem::runCase(c, log, dem::RunOptions{});
+}
+
+} // namespace
+
+TEST_CASE("a rigid suspension continues bit for bit from a checkpoint", "[dem][restart]")
+{
+    // rk4 rigid fibers, contacts with friction (tangential histories), walls and periodic images.
+    requireBitForBitRestart(cell("model rigid; aspectRatio 5.67;", "", 0.02), 0.37);
+}
+
+TEST_CASE("elastic and inertial suspensions continue bit for bit from a checkpoint", "[dem][restart]")
+{
+    SECTION("implicit elastic fibers (bdf2): integrator history and cached Jacobians")
+    {
+        // Sheared faster than the others (strain 0.4), so that fibers touch within the few steps this
+        // costlier scheme can afford.
+        requireBitForBitRestart(cell("model elastic; aspectRatio 5.67;", "scheme bdf2;", 0.004, 0.15, 100.0), 0.6);
+    }
+    SECTION("inertial rigid fibers (exponentialMidpoint): rigid-body velocities")
+    {
+        requireBitForBitRestart(cell("model rigid; aspectRatio 5.67; inertia on; density 1800;", "scheme exponentialMidpoint;", 0.02),
+                                0.5);
+    }
+    SECTION("saved at one thread, continued at two")
+    {
+        requireBitForBitRestart(cell("model rigid; aspectRatio 5.67;", "", 0.02), 0.37, 2);
+    }
+}
+
+TEST_CASE("an interrupted fiberDEM run rerun writes the frames of an uninterrupted one", "[dem][restart][output]")
+{
+    TempDir dir("dem-restart-case");
+    const std::string text = cell("model rigid; aspectRatio 5.67;", "", 0.02);
+    const fs::path whole = dir / "whole", cut = dir / "cut";
+    writeText(whole / "constant/fiberCloudProperties", text);
+    writeText(cut / "constant/fiberCloudProperties", text);
+    std::ostringstream log;
+    const dem::RunSummary sum = dem::runCase(whole, log, dem::RunOptions{});
+    CHECK_FALSE(fs::exists(dem::checkpointFile(whole))); // a complete run leaves none
+    // Stops between frames and on a frame, as SIGINT/SIGTERM would stop the run.
+    const long perFrame = sum.steps / 4;
+    std::ostringstream cutLog;
+    runInterrupted(cut, {perFrame / 2 + 1, 2 * perFrame}, cutLog);
+    CHECK_THAT(cutLog.str(), Contains("continuing from"));
+    CHECK_FALSE(fs::exists(dem::checkpointFile(cut)));
+    CHECK_FALSE(fs::exists(cut / "dem/fibers.h5.old"));
+    requireSameFrames(frames(whole), frames(cut));
+    // The ParaView companion lists every frame twice (spheres and fiber axes).
+    const std::string xmf = readText(cut / "dem/fibers.xmf");
+    std::size_t times = 0;
+    for (std::size_t at = xmf.find("<Time "); at != std::string::npos; at = xmf.find("<Time ", at + 1)) ++times;
+    CHECK(times == 2 * frames(cut).size());
+}
+
+TEST_CASE("checkpoints of another scene, corrupt checkpoints and -fresh", "[dem][restart][errors]")
+{
+    TempDir dir("dem-restart-errors");
+    const fs::path c = dir / "case";
+    const std::string text = cell("model rigid; aspectRatio 5.67;", "", 0.01);
+    writeText(c / "constant/fiberCloudProperties", text);
+    std::ostringstream log;
+    dem::RunOptions stop;
+    stop.stopAfterStep = 10;
+
+    SECTION("a changed scene starts over, saying why")
+    {
+        CHECK_THROWS_AS(dem::runCase(c, log, stop), dem::Interrupted);
+        std::string changed = text;
+        changed.replace(changed.find("mu 1000"), 7, "mu 2000");
+        writeText(c / "constant/fiberCloudProperties", changed);
+        std::ostringstream again;
+        const dem::RunSummary sum = dem::runCase(c, again, dem::RunOptions{});
+        CHECK_THAT(again.str(), Contains("is for a different scene") && Contains("mu") && Contains("starting from t = 0"));
+        CHECK(sum.firstStep == 0);
+    }
+    SECTION("changed checkpoint settings do not invalidate the checkpoint")
+    {
+        CHECK_THROWS_AS(dem::runCase(c, log, stop), dem::Interrupted);
+        writeText(c / "constant/fiberCloudProperties", text + "checkpoint { interval 0.002; wallInterval 0; }\n");
+        const dem::RunSummary sum = dem::runCase(c, log, dem::RunOptions{});
+        CHECK(sum.firstStep == 10);
+    }
+    SECTION("a truncated checkpoint is refused naming the file, and nothing is overwritten")
+    {
+        CHECK_THROWS_AS(dem::runCase(c, log, stop), dem::Interrupted);
+        const fs::path ck = dem::checkpointFile(c);
+        fs::resize_file(ck, fs::file_size(ck) / 2);
+        const std::string before = readText(c / "dem/fibers.h5");
+        try {
+            dem::runCase(c, log, dem::RunOptions{});
+            FAIL("a truncated checkpoint was accepted");
+        } catch (const fnz::InputError& e) {
+            CHECK_THAT(e.what(), Contains(ck.string()) && Contains("truncated or corrupt"));
+        }
+        CHECK(readText(c / "dem/fibers.h5") == before);
+    }
+    SECTION("-fresh removes the checkpoint and starts at t = 0")
+    {
+        CHECK_THROWS_AS(dem::runCase(c, log, stop), dem::Interrupted);
+        dem::RunOptions fresh;
+        fresh.fresh = true;
+        const dem::RunSummary sum = dem::runCase(c, log, fresh);
+        CHECK(sum.firstStep == 0);
+        CHECK_FALSE(fs::exists(dem::checkpointFile(c)));
+    }
+}
+
+TEST_CASE("an interrupted nozzle run with inflow continues with the same exits and balance", "[dem][foam][restart]")
+{
+    TempDir tmp("dem-restart-nozzle");
+    const fs::path whole = pipeCase(tmp), cut = tmp / "cut";
+    fs::copy(whole, cut, fs::copy_options::recursive);
+    // The inflow test's scene (testNozzleCase), shorter: fibers are inserted (random numbers of the inflow),
+    // leave through the outlet (exits.csv) and touch the wall.
+    const std::string scene = R"(
+flow { type foam; }
+fibers { model rigid; layout chain; aspectRatio 5.67; diameter 20e-6; volumeFraction 0.05; seed 3; inflow on;
+         region (1e-3 2e-3); }
+time { endTime 0.03; writeInterval 0.003; deltaT auto; scheme midpoint; maxStrainPerStep 0.05; }
+fluid { mu 1000; rho 0; }
+physics { contacts on; walls on; }
+contacts { youngsModulus 1e8; maxOverlap 0.5; }
+)";
+    writeScene(whole, scene);
+    writeScene(cut, scene);
+    std::ostringstream log;
+    const dem::RunSummary sum = dem::runCase(whole, log, dem::RunOptions{});
+    runInterrupted(cut, {sum.steps / 3 + 7, 2 * sum.steps / 3}, log);
+    const std::string exits = readText(whole / "dem/exits.csv");
+    CHECK(std::count(exits.begin(), exits.end(), '\n') > 1); // fibers did leave
+    CHECK(readText(cut / "dem/exits.csv") == exits);
+    CHECK(readText(cut / "dem/balance.csv") == readText(whole / "dem/balance.csv"));
+    requireSameFrames(frames(whole), frames(cut));
+}
