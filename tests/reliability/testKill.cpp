@@ -11,6 +11,7 @@
 #include <cmath>
 #include <csignal>
 #include <fcntl.h>
+#include <functional>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -23,9 +24,9 @@ namespace {
 namespace fs = std::filesystem;
 using namespace fnz::test;
 
-// Starts fiberDEM -case dir (output to dir/log) with default signal dispositions, waits `delay`,
-// sends `signal`, and returns the wait status.
-int runAndKill(const fs::path& dir, int signal, std::chrono::milliseconds delay)
+// Starts fiberDEM -case dir (output to dir/log) with default signal dispositions, waits until `ready`
+// returns true (polled every 10 ms, at most 120 s), sends `signal`, and returns the wait status.
+int runAndKillWhen(const fs::path& dir, int signal, const std::function<bool()>& ready)
 {
     const std::string exe = (binDir() / "fiberDEM").string(), caseDir = dir.string(), log = (dir / "log").string();
     const pid_t pid = ::fork();
@@ -41,11 +42,20 @@ int runAndKill(const fs::path& dir, int signal, std::chrono::milliseconds delay)
         ::execl(exe.c_str(), exe.c_str(), "-case", caseDir.c_str(), static_cast<char*>(nullptr));
         ::_exit(127);
     }
-    std::this_thread::sleep_for(delay);
+    const auto start = std::chrono::steady_clock::now();
+    while (!ready() && std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
     ::kill(pid, signal);
     int status = 0;
     ::waitpid(pid, &status, 0);
     return status;
+}
+
+// The same after a fixed delay.
+int runAndKill(const fs::path& dir, int signal, std::chrono::milliseconds delay)
+{
+    const auto at = std::chrono::steady_clock::now() + delay;
+    return runAndKillWhen(dir, signal, [at] { return std::chrono::steady_clock::now() >= at; });
 }
 
 // A frame per step (the automatic step is 1e-3 s) of a run far longer than any kill delay.
@@ -220,4 +230,33 @@ TEST_CASE("fiberDEM killed at random moments and rerun gives the uninterrupted r
     }
     // A kill before the first checkpoint starts over; most kills come later.
     CHECK(continued >= 2);
+}
+
+// The same without a random moment (run by the sanitizer build too, whose speed differs): SIGTERM as
+// soon as the first interval checkpoint exists, then the rerun must give the uninterrupted frames.
+TEST_CASE("a run stopped by SIGTERM after its first checkpoint continues to the uninterrupted result",
+          "[reliability][restart]")
+{
+    TempDir whole("reliability-whole");
+    writeScene(whole.path(), restartScene());
+    REQUIRE(runLimited("fiberDEM -case " + whole.path().string(), 600).status == 0);
+    TempDir dir("reliability-stopped");
+    writeScene(dir.path(), restartScene());
+    const fs::path checkpoint = dir / "dem/checkpoint";
+    const int status = runAndKillWhen(dir.path(), SIGTERM, [&] { return fs::exists(checkpoint); });
+    INFO("log:\n" << readText(dir / "log"));
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 128 + SIGTERM);
+    const CommandResult rerun = runLimited("fiberDEM -case " + dir.path().string(), 600);
+    INFO("rerun:\n" << rerun.output);
+    REQUIRE(rerun.status == 0);
+    CHECK_THAT(rerun.output, Catch::Contains("continuing from"));
+    const std::vector<fnz::io::FiberFrame> expected = allFrames(whole.path()), got = allFrames(dir.path());
+    REQUIRE(got.size() == expected.size());
+    for (std::size_t k = 0; k < got.size(); ++k) {
+        INFO("frame " << k);
+        CHECK(got[k].position == expected[k].position);
+        CHECK(got[k].velocity == expected[k].velocity);
+        CHECK(got[k].contactForce == expected[k].contactForce);
+    }
 }
