@@ -185,6 +185,20 @@ std::vector<fnz::io::FiberFrame> allFrames(const fs::path& c)
     return out;
 }
 
+// Every frame of a restarted run equals the uninterrupted run's, exactly.
+void requireSameFrames(const std::vector<fnz::io::FiberFrame>& got, const std::vector<fnz::io::FiberFrame>& expected)
+{
+    REQUIRE(got.size() == expected.size());
+    for (std::size_t k = 0; k < got.size(); ++k) {
+        INFO("frame " << k);
+        CHECK(got[k].step == expected[k].step);
+        CHECK(got[k].position == expected[k].position);
+        CHECK(got[k].velocity == expected[k].velocity);
+        CHECK(got[k].angularVelocity == expected[k].angularVelocity);
+        CHECK(got[k].contactForce == expected[k].contactForce);
+    }
+}
+
 } // namespace
 
 // Restart (issue 7): after SIGKILL, SIGTERM or SIGINT at a random moment the next `fiberDEM -case DIR`
@@ -216,16 +230,7 @@ TEST_CASE("fiberDEM killed at random moments and rerun gives the uninterrupted r
         INFO("rerun:\n" << rerun.output);
         REQUIRE(rerun.status == 0);
         if (rerun.output.find("continuing from") != std::string::npos) ++continued;
-        const std::vector<fnz::io::FiberFrame> got = allFrames(dir.path());
-        REQUIRE(got.size() == expected.size());
-        for (std::size_t k = 0; k < got.size(); ++k) {
-            INFO("frame " << k);
-            CHECK(got[k].step == expected[k].step);
-            CHECK(got[k].position == expected[k].position);
-            CHECK(got[k].velocity == expected[k].velocity);
-            CHECK(got[k].angularVelocity == expected[k].angularVelocity);
-            CHECK(got[k].contactForce == expected[k].contactForce);
-        }
+        requireSameFrames(allFrames(dir.path()), expected);
         CHECK_FALSE(fs::exists(dir / "dem/checkpoint"));
     }
     // A kill before the first checkpoint starts over; most kills come later.
@@ -251,12 +256,5 @@ TEST_CASE("a run stopped by SIGTERM after its first checkpoint continues to the 
     INFO("rerun:\n" << rerun.output);
     REQUIRE(rerun.status == 0);
     CHECK_THAT(rerun.output, Catch::Contains("continuing from"));
-    const std::vector<fnz::io::FiberFrame> expected = allFrames(whole.path()), got = allFrames(dir.path());
-    REQUIRE(got.size() == expected.size());
-    for (std::size_t k = 0; k < got.size(); ++k) {
-        INFO("frame " << k);
-        CHECK(got[k].position == expected[k].position);
-        CHECK(got[k].velocity == expected[k].velocity);
-        CHECK(got[k].contactForce == expected[k].contactForce);
-    }
+    requireSameFrames(allFrames(dir.path()), allFrames(whole.path()));
 }
