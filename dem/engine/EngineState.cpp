@@ -7,6 +7,7 @@
 #include "NeighborList.h"
 #include "NozzleBoundary.h"
 
+#include <algorithm>
 #include <sstream>
 
 namespace fnz::dem {
@@ -74,6 +75,26 @@ void ContactPhase::loadState(const StateReader& in)
 {
     stateFields(*this, StateLoader(in, "contacts/"));
     list_.loadState(in);
+    // Arrays that must fit together (the checksum catches damage, this a checkpoint of another layout).
+    // With the lists due for a rebuild (xBuild_ empty, e.g. after fibers left), only the carried histories count.
+    bool ok = keptKeys_.size() == keptShear_.size() && keptWallKeys_.size() == keptWallShear_.size();
+    if (!ok) in.fail("the carried contact histories do not fit together");
+    const std::size_t n = xBuild_.size();
+    if (n == 0) return;
+    const PairList& p = list_.pairs();
+    const std::size_t pairs = contactsOn_ ? p.size() : 0, walls = wallSphere_.size();
+    ok = affine_.size() == n && p.j.size() == p.i.size() && p.shift.size() == p.i.size();
+    for (std::size_t size : {shear_.size(), force_.size(), torqueI_.size(), torqueJ_.size(), touching_.size(), fresh_.size()})
+        ok = ok && size == pairs;
+    for (std::size_t size : {wallIndex_.size(), wallShear_.size(), wallLoad_.size(), wallTorque_.size(), wallTouching_.size()})
+        ok = ok && size == walls;
+    for (std::size_t k = 0; ok && k < p.size(); ++k)
+        ok = p.i[k] >= 0 && p.j[k] >= 0 && static_cast<std::size_t>(std::max(p.i[k], p.j[k])) < n;
+    for (std::size_t w = 0; ok && w < walls; ++w)
+        ok = wallSphere_[w] >= 0 && static_cast<std::size_t>(wallSphere_[w]) < n && wallIndex_[w] >= 0 &&
+             static_cast<std::size_t>(wallIndex_[w]) <= wallCount_;
+    ok = ok && wallStart_.size() == n + 1;
+    if (!ok) in.fail("the contact lists and histories do not fit together");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -215,13 +236,35 @@ void Engine::loadState(const StateReader& in)
     if (in.has("contacts/shear") != static_cast<bool>(contacts_))
         in.fail("the checkpoint and the scene disagree on physics/contacts and physics/walls");
     stateFields(*this, StateLoader(in, "engine/"));
-    const std::size_t ns = store_.spheres.size(), nf = store_.fibers.size();
+    // The checksum catches damage; these catch a checkpoint whose arrays do not fit together.
+    const SphereArrays& sp = store_.spheres;
+    const FiberArrays& f = store_.fibers;
+    const BondArrays& b = store_.bonds;
+    const std::size_t ns = sp.size(), nf = f.size(), nb = b.size();
+    auto sameLength = [&](std::initializer_list<std::size_t> sizes, std::size_t n, const std::string& what) {
+        for (std::size_t size : sizes)
+            if (size != n) in.fail(what + " arrays of different lengths");
+    };
+    sameLength({sp.v.size(), sp.omega.size(), sp.q.size(), sp.bodyOffset.size(), sp.radius.size(), sp.mass.size(),
+                sp.fiber.size(), Sp_.size(), Cr_.size(), u_.size(), omegaF_.size(), lastDx_.size(), lastTheta_.size(),
+                xStart_.size(), externalForce_.size(), externalTorque_.size(), fixed_.size(), hint_.size(), outside_.size(),
+                contactF_.size(), contactT_.size(), stepV_.size(), stepOmega_.size(), loadF_.size(), loadT_.size(),
+                contactMass_.size()},
+               ns, "per-sphere");
+    sameLength({f.firstSphere.size(), f.sphereCount.size(), f.spheresPerRing.size(), f.firstBond.size(), f.bondCount.size(),
+                f.centroid.size(), f.attitude.size(), f.V.size(), f.Omega.size(), f.p.size(), f.state.size(),
+                f.contactEvents.size(), f.maxContactForce.size()},
+               nf, "per-fiber");
+    sameLength({b.j.size(), b.ref.size(), b.stiffness.size(), b.broken.size(), b.stress.size()}, nb, "per-bond");
     for (std::size_t n = 0; n < nf; ++n)
-        if (store_.fibers.firstSphere[n] < 0 || store_.fibers.sphereCount[n] <= 0 ||
-            static_cast<std::size_t>(store_.fibers.firstSphere[n] + store_.fibers.sphereCount[n]) > ns)
-            in.fail("fiber " + std::to_string(n) + " refers to spheres beyond the " + std::to_string(ns) + " stored");
-    for (const std::vector<Eigen::Vector3d>* v : {&store_.spheres.v, &u_, &lastDx_, &stepV_, &loadF_})
-        if (v->size() != ns) in.fail("per-sphere arrays of different lengths");
+        if (f.firstSphere[n] < 0 || f.sphereCount[n] <= 0 || static_cast<std::size_t>(f.firstSphere[n] + f.sphereCount[n]) > ns ||
+            f.firstBond[n] < 0 || f.bondCount[n] < 0 || static_cast<std::size_t>(f.firstBond[n] + f.bondCount[n]) > nb)
+            in.fail("fiber " + std::to_string(n) + " refers to spheres or bonds beyond those stored");
+    for (std::size_t k = 0; k < ns; ++k)
+        if (sp.fiber[k] < 0 || static_cast<std::size_t>(sp.fiber[k]) >= nf) in.fail("sphere " + std::to_string(k) + " has no fiber");
+    for (std::size_t m = 0; m < nb; ++m)
+        if (b.i[m] < 0 || b.j[m] < 0 || static_cast<std::size_t>(std::max(b.i[m], b.j[m])) >= ns)
+            in.fail("bond " + std::to_string(m) + " refers to spheres beyond those stored");
     std::vector<Eigen::Vector3d> wallVelocity;
     in.get("engine/wallVelocity", wallVelocity);
     if (wallVelocity.size() != walls_.size()) in.fail("the checkpoint and the scene have different plane walls");

@@ -13,6 +13,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -262,9 +264,15 @@ contacts { youngsModulus 1e8; maxOverlap 0.5; }
     writeScene(cut, scene);
     std::ostringstream log;
     const dem::RunSummary sum = dem::runCase(whole, log, dem::RunOptions{});
-    runInterrupted(cut, {sum.steps / 3 + 7, 2 * sum.steps / 3}, log);
     const std::string exits = readText(whole / "dem/exits.csv");
-    CHECK(std::count(exits.begin(), exits.end(), '\n') > 1); // fibers did leave
+    REQUIRE(std::count(exits.begin(), exits.end(), '\n') > 1); // fibers did leave
+    // Stopped at a third and in the step of the first exit (fibers just removed: the contact lists are
+    // due for a rebuild and carry their histories).
+    const std::string firstExit = exits.substr(exits.find('\n') + 1);
+    const long exitStep = std::lround(std::stod(firstExit.substr(0, firstExit.find(','))) / sum.deltaT);
+    INFO("first exit in step " << exitStep << " of " << sum.steps);
+    REQUIRE(exitStep > sum.steps / 3);
+    runInterrupted(cut, {sum.steps / 3, exitStep}, log);
     CHECK(readText(cut / "dem/exits.csv") == exits);
     CHECK(readText(cut / "dem/balance.csv") == readText(whole / "dem/balance.csv"));
     requireSameFrames(frames(whole), frames(cut));
