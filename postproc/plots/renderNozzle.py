@@ -1,7 +1,8 @@
 #!/usr/bin/pvbatch
 """Renders a nozzle case the way ParaView users see it (paper's Figs. 11-12): the flow's
-axial section coloured by fiberAzz (binned DEM orientation) or by |U|, the wall as a faint
-surface, and the fibers of one DEM frame as tubes coloured by p_z p_z.
+axial section coloured by fiberAzz (binned DEM orientation; cells without fibers grey) or by |U|,
+the wall as a faint surface, and the fibers of one DEM frame as tubes coloured by p_z p_z, with
+labelled colour bars and a title.
 
 Usage: pvbatch postproc/plots/renderNozzle.py CASE OUT.png [--time T|last] [--field fiberAzz|U]
        (Debian's ParaView renders through X: without a display, prefix xvfb-run -a)
@@ -11,8 +12,25 @@ import argparse
 import os
 import sys
 
-from paraview.simple import (ColorBy, CreateView, ExtractBlock, ExtractSurface, GetColorTransferFunction, MergeBlocks,
-                             OpenFOAMReader, Render, SaveScreenshot, Show, Slice, Tube, XDMFReader)
+from paraview.simple import (ColorBy, CreateView, ExtractBlock, ExtractSurface, GetColorTransferFunction, GetScalarBar,
+                             MergeBlocks, OpenFOAMReader, Render, SaveScreenshot, Show, Slice, Text, Threshold, Tube,
+                             XDMFReader)
+
+BLACK = [0.0, 0.0, 0.0]
+
+
+def labelBar(view, lut, title):
+    """A colour bar with black text (ParaView's default is white: invisible on the white background)."""
+    bar = GetScalarBar(lut, view)
+    bar.Title = title
+    bar.ComponentTitle = ""
+    bar.TitleColor = BLACK
+    bar.LabelColor = BLACK
+    bar.TitleFontSize = 20
+    bar.LabelFontSize = 18
+    bar.RangeLabelFormat = "%-#.2g"
+    bar.ScalarBarLength = 0.3
+    return bar
 
 
 def args():
@@ -56,15 +74,28 @@ def main():
     section.SliceType.Origin = [0, 0, 0]
     section.SliceType.Normal = [0, 1, 0]
     sd = Show(section, view)
+    coloured, cd = section, sd
     if field == "U":
         ColorBy(sd, ("POINTS", "U", "Magnitude"))
+    elif "fiberCount" in cellArrays:
+        # Binned fiber fields are undefined where no fiber was counted: those cells stay grey.
+        ColorBy(sd, None)
+        sd.DiffuseColor = [0.85, 0.85, 0.85]
+        coloured = Threshold(Input=section)
+        coloured.Scalars = ["CELLS", "fiberCount"]
+        coloured.LowerThreshold = 0.5
+        coloured.UpperThreshold = 1e30
+        cd = Show(coloured, view)
+        ColorBy(cd, ("CELLS", field))
     else:
         ColorBy(sd, ("CELLS", field))
-    sd.SetScalarBarVisibility(view, True)
+    cd.SetScalarBarVisibility(view, True)
     lut = GetColorTransferFunction(field)
     lut.ApplyPreset("Viridis (matplotlib)", True)
     if field == "fiberAzz":
         lut.RescaleTransferFunction(0.0, 1.0)
+    titles = {"U": "|U| (m/s)", "fiberAzz": "A_zz of the fibers (DEM, per cell)"}
+    labelBar(view, lut, titles.get(field, field))
 
     wall = ExtractSurface(Input=flow)
     wd = Show(wall, view)
@@ -91,8 +122,16 @@ def main():
         plut.ApplyPreset("Cool to Warm", True)
         plut.RescaleTransferFunction(0.0, 1.0)
         td.SetScalarBarVisibility(view, True)
+        labelBar(view, plut, "fiber p_z p_z")
         view.ViewTime = t
         print(f"renderNozzle: fibers of {xmf} at t = {t:g} s")
+
+    title = Text(Text=f"{os.path.basename(case)}: section y = 0 coloured by {field}" +
+                 (f", fibers at t = {view.ViewTime:g} s" if os.path.exists(xmf) else "") + " (flow toward -z)")
+    tdisp = Show(title, view)
+    tdisp.Color = BLACK
+    tdisp.FontSize = 18
+    tdisp.WindowLocation = "Upper Center"
 
     view.CameraPosition = [0, -0.02, 0.0025]
     view.CameraFocalPoint = [0, 0, 0.0025]
