@@ -241,9 +241,13 @@ void ContactPhase::compute(std::span<const Vector3d> x, std::span<const double> 
         const double reach = radius[i] + radius[j];
         const double r2 = d.squaredNorm();
         if (r2 >= reach * reach) {
-            touching_[p] = 0;
-            fresh_[p] = 0;
-            shear_[p].setZero();
+            // A pair that was not touching already has no spring and is not fresh (rebuild, remap and
+            // this loop keep that so): only a release writes.
+            if (touching_[p]) {
+                touching_[p] = 0;
+                fresh_[p] = 0;
+                shear_[p].setZero();
+            }
             continue;
         }
         const double r = std::sqrt(r2);

@@ -10,12 +10,14 @@
 #include "Parallel.h"
 #include "RigidFiber.h"
 #include "SceneBuilder.h"
+#include "TrussBond.h"
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <mutex>
 #include <sstream>
 
 namespace fnz::dem {
@@ -47,9 +49,26 @@ template <class T> void remapArray(std::vector<T>& v, const std::vector<int>& ma
 Engine::Engine(SceneParams scene) : scene_(std::move(scene)), work_(std::make_unique<Workspace>())
 {
     template_ = fiberTemplate(scene_);
+    trussSprings_ = trussSprings(template_);
     store_ = buildStore(scene_, &seeding_);
     plan_ = planTimeStep(scene_, store_);
     constantDrag_ = scene_.fluid.rho == 0.0;
+    if (constantDrag_) {
+        // The per-sphere expressions of stepElasticExplicit and dragCoefficients, for the template sphere.
+        const double d = 2.0 * template_.radius, m = template_.mass, dt = plan_.deltaT;
+        const double I = 0.4 * m * template_.radius * template_.radius;
+        DragStep c;
+        if (scene_.physics.drag) {
+            c.Sp = schillerNaumannDrag(scene_.fluid, d, Vector3d::Zero()).Sp;
+            c.Cr = scene_.fibers.layout.rotationalDrag ? rotationalDragCoefficient(scene_.fluid, d) : 0.0;
+        }
+        const double x = c.Sp * dt / m, xr = c.Cr * dt / I;
+        c.decay = std::exp(-x);
+        c.gain = dt * phi1(x) / m;
+        c.spinDecay = std::exp(-xr);
+        c.spinGain = dt * phi1(xr) / I;
+        dragStep_ = c;
+    }
     walls_ = scene_.domain.planeWalls();
     const FoamField* foam = scene_.flow.foam();
     if (scene_.physics.contacts || scene_.physics.walls)
@@ -135,7 +154,7 @@ void Engine::step()
     } else if (scene_.domain.periodic) {
         wrapPeriodic();
     }
-    xStart_ = store_.spheres.x;
+    if (!explicitElastic()) xStart_ = store_.spheres.x; // the explicit elastic update tests its spheres itself
 
     // 2. Flow at the sphere centres, drag coefficients (Schiller-Naumann on the current slip) and the
     //    walls, which move with the flow at their plane.
@@ -175,13 +194,19 @@ void Engine::step()
     }
     time_ = static_cast<double>(step_ + 1) * plan_.deltaT; // no drift from summing dt
 
-    // 5. Bond breakage (broken bonds never re-form).
-    if (scene_.physics.bonds) checkBreakage();
+    // 5. Bond breakage (broken bonds never re-form; truss springs are checked as their loads are evaluated).
+    if (scene_.physics.bonds && !store_.bonds.truss) checkBreakage();
 
     // 6. Fiber observables and the watchdog.
     updateFiberObservables(store_, scene_.fibers.bentTolerance);
     watchdog();
     ++step_;
+}
+
+bool Engine::explicitElastic() const
+{
+    return scene_.fibers.model == FiberModel::elastic &&
+           (scene_.time.scheme == TimeScheme::euler || scene_.time.scheme == TimeScheme::exponential);
 }
 
 void Engine::dragCoefficients()
@@ -223,12 +248,15 @@ void Engine::contactLoads()
     FiberArrays& f = store_.fibers;
     const std::vector<int>& fresh = contacts_->sphereNewContacts();
     const std::vector<double>& biggest = contacts_->sphereMaxForce();
+    const bool summed = !explicitElastic(); // the explicit elastic update adds the two itself
     parallelFor(f.size(), serialFibers, [&](std::size_t n) {
         for (int k = f.firstSphere[n]; k < f.firstSphere[n] + f.sphereCount[n]; ++k) {
             f.contactEvents[n] += fresh[k];
             f.maxContactForce[n] = std::max(f.maxContactForce[n], biggest[k]);
-            loadF_[k] = externalForce_[k] + contactF_[k];
-            loadT_[k] = externalTorque_[k] + contactT_[k];
+            if (summed) {
+                loadF_[k] = externalForce_[k] + contactF_[k];
+                loadT_[k] = externalTorque_[k] + contactT_[k];
+            }
         }
     });
     const OverlapRecord deepest = contacts_->largestOverlap();
@@ -507,13 +535,41 @@ void Engine::stepElasticExplicit(bool inertial)
     const FiberArrays& f = store_.fibers;
     const bool truss = store_.bonds.truss;
     const double dt = plan_.deltaT;
-    const std::vector<Vector3d>& extF = contacts_ ? loadF_ : externalForce_;
-    const std::vector<Vector3d>& extT = contacts_ ? loadT_ : externalTorque_;
+    // External plus contact loads (contactLoads leaves their sums loadF_, loadT_ to the other schemes).
+    const bool withContacts = contacts_ != nullptr;
+    auto external = [&](const std::vector<Vector3d>& load, const std::vector<Vector3d>& contact, int g) {
+        return withContacts ? Vector3d(load[g] + contact[g]) : load[g];
+    };
+    // One sphere under total force F and torque T.
+    auto move = [&](int g, const Vector3d& F, const Vector3d& T) {
+        if (inertial && dragStep_) {
+            const DragStep& c = *dragStep_;
+            s.v[g] = s.v[g] * c.decay + (c.Sp * u_[g] + F) * c.gain;
+            s.omega[g] = s.omega[g] * c.spinDecay + (c.Cr * omegaF_[g] + T) * c.spinGain;
+        } else if (inertial) {
+            const double m = s.mass[g], I = 0.4 * m * s.radius[g] * s.radius[g];
+            const double x = Sp_[g] * dt / m, xr = Cr_[g] * dt / I;
+            s.v[g] = s.v[g] * std::exp(-x) + (Sp_[g] * u_[g] + F) * (dt * phi1(x) / m);
+            s.omega[g] = s.omega[g] * std::exp(-xr) + (Cr_[g] * omegaF_[g] + T) * (dt * phi1(xr) / I);
+        } else {
+            s.v[g] = u_[g] + F / Sp_[g];
+            s.omega[g] = omegaF_[g] + T / Cr_[g];
+        }
+        s.x[g] += dt * s.v[g];
+        if (!truss) s.q[g] = rotated(dt * s.omega[g], s.q[g]);
+    };
+    std::atomic<long> broken{0};
+    std::mutex runaway;
+    runaway_ = {store_.spheres.size(), 0.0};
     parallelFor(f.size(), serialFibers, [&](std::size_t n) {
         Workspace::Scratch& w = work_->local();
         const int first = f.firstSphere[n], count = f.sphereCount[n];
         if (truss) {
-            fiberTrussLoads(store_, static_cast<int>(n), std::span(w.F.data(), count));
+            const std::span<const Vector3d> x(&s.x[first], count);
+            const TrussCheck check = fiberTrussLoads(trussSprings_, x, std::span(&store_.bonds.broken[f.firstBond[n]], f.bondCount[n]),
+                                                     std::span(w.F.data(), count), w.truss);
+            if (check.broken > 0) broken += check.broken;
+            if (check.largestStrain > runawayBondStrain) failRunawaySpring(static_cast<int>(n), x);
         } else {
             for (int k = 0; k < count; ++k) {
                 w.cfg.x[k] = s.x[first + k];
@@ -525,25 +581,40 @@ void Engine::stepElasticExplicit(bool inertial)
             const int g = first + k;
             const Vector3d bondTorque = truss ? Vector3d::Zero() : w.T[k];
             if (!finite(w.F[k]) || !finite(bondTorque)) fail(static_cast<int>(n), "bonds", "non-finite bond load");
+            const Vector3d x0 = s.x[g];
             if (fixed_[g]) {
                 s.v[g].setZero();
                 s.omega[g].setZero();
-                continue;
-            }
-            const Vector3d F = w.F[k] + extF[g], T = bondTorque + extT[g];
-            if (inertial) {
-                const double m = s.mass[g], I = 0.4 * m * s.radius[g] * s.radius[g];
-                const double x = Sp_[g] * dt / m, xr = Cr_[g] * dt / I;
-                s.v[g] = s.v[g] * std::exp(-x) + (Sp_[g] * u_[g] + F) * (dt * phi1(x) / m);
-                s.omega[g] = s.omega[g] * std::exp(-xr) + (Cr_[g] * omegaF_[g] + T) * (dt * phi1(xr) / I);
             } else {
-                s.v[g] = u_[g] + F / Sp_[g];
-                s.omega[g] = omegaF_[g] + T / Cr_[g];
+                move(g, w.F[k] + external(externalForce_, contactF_, g), bondTorque + external(externalTorque_, contactT_, g));
             }
-            s.x[g] += dt * s.v[g];
-            if (!truss) s.q[g] = rotated(dt * s.omega[g], s.q[g]);
+            // The watchdog's test, made here while the start position is at hand (watchdog() reports the
+            // first sphere that fails it). A non-finite position fails the distance test; truss spheres
+            // keep their orientations.
+            const double away2 = (s.x[g] - x0 - dt * u_[g]).squaredNorm();
+            if (!(away2 <= runawayDistance2_) || (!truss && !s.q[g].coeffs().allFinite())) {
+                const std::lock_guard<std::mutex> lock(runaway);
+                if (static_cast<std::size_t>(g) < runaway_.sphere) runaway_ = {static_cast<std::size_t>(g), std::sqrt(away2)};
+            }
         }
     });
+    stats_.brokenBonds += broken.load();
+}
+
+void Engine::failRunawaySpring(int fiber, std::span<const Vector3d> x) const
+{
+    // The first intact spring of the fiber strained beyond the runaway limit.
+    const int firstBond = store_.fibers.firstBond[fiber];
+    for (std::size_t m = 0; m < trussSprings_.size(); ++m) {
+        if (store_.bonds.broken[firstBond + m]) continue;
+        // The strain as the truss pass measured it.
+        const TrussLoad load = trussBondLoad(trussSprings_.stiffness[m], trussSprings_.restLength[m],
+                                             x[trussSprings_.i[m]], x[trussSprings_.j[m]]);
+        const double strain = load.stretch * trussSprings_.inverseRestLength[m];
+        if (std::abs(strain) > runawayBondStrain)
+            fail(fiber, "bonds (runaway)",
+                 "intact bond " + std::to_string(firstBond + static_cast<int>(m)) + " strained by " + std::to_string(strain));
+    }
 }
 
 void Engine::checkBreakage()
@@ -585,18 +656,22 @@ void Engine::watchdog()
     const double dt = plan_.deltaT;
     const std::size_t n = s.size();
     std::size_t bad = n;
+    if (explicitElastic()) {
+        bad = runaway_.sphere; // tested by the integrator
+    } else {
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) reduction(min : bad) if (n >= serialSpheres)
 #endif
-    for (std::size_t k = 0; k < n; ++k) {
-        const bool ok = finite(s.x[k]) && s.q[k].coeffs().allFinite() &&
-                        (s.x[k] - xStart_[k] - dt * u_[k]).squaredNorm() <= runawayDistance2_;
-        if (!ok) bad = std::min(bad, k);
+        for (std::size_t k = 0; k < n; ++k) {
+            const bool ok = finite(s.x[k]) && s.q[k].coeffs().allFinite() &&
+                            (s.x[k] - xStart_[k] - dt * u_[k]).squaredNorm() <= runawayDistance2_;
+            if (!ok) bad = std::min(bad, k);
+        }
     }
     if (bad < n) {
         if (!finite(s.x[bad]) || !s.q[bad].coeffs().allFinite())
             fail(s.fiber[bad], toString(scene_.time.scheme) + " integrator", "non-finite sphere state");
-        const double away = (s.x[bad] - xStart_[bad] - dt * u_[bad]).norm();
+        const double away = explicitElastic() ? runaway_.away : (s.x[bad] - xStart_[bad] - dt * u_[bad]).norm();
         fail(s.fiber[bad], "runaway motion",
              "sphere " + std::to_string(bad) + " moved " + std::to_string(away) +
                  " m away from the fluid's motion in one step (limit " + std::to_string(std::sqrt(runawayDistance2_)) +

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "ContactPhase.h"
+#include "FiberMechanics.h"
 #include "ParticleStore.h"
 #include "PlaneWall.h"
 #include "RigidFiber.h"
@@ -15,6 +16,8 @@
 #include <Eigen/Geometry>
 
 #include <memory>
+#include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -101,17 +104,22 @@ private:
     void stepRigidRungeKutta();
     void stepRigidInertial(bool midpoint);
     void stepElasticExplicit(bool inertial);
+    // Elastic fibers with the euler or exponential scheme (stepElasticExplicit).
+    bool explicitElastic() const;
     void stepElasticImplicit();
     // Newton iterations used, or -1 if the iteration failed (the fiber's state is then untouched).
     int solveImplicitFiber(int fiber, double t0, double dt, double beta, bool bdf2);
     void solveNewtonCorrection(int fiber, int count);
     void checkBreakage();
+    // Reports the first intact spring of a truss fiber (sphere positions x) strained beyond the runaway limit.
+    void failRunawaySpring(int fiber, std::span<const Eigen::Vector3d> x) const;
     void watchdog();
     void resizeSphereArrays();
     [[noreturn]] void fail(int fiber, const std::string& term, const std::string& what) const;
 
     SceneParams scene_;
     FiberTemplate template_;
+    TrussSprings trussSprings_; // the template's springs (truss layouts; derived from template_)
     ParticleStore store_;
     SeedingResult seeding_;
     TimeStepPlan plan_;
@@ -122,9 +130,22 @@ private:
 
     std::vector<double> Sp_, Cr_;                   // drag coefficients per sphere
     bool constantDrag_ = false;                     // Re = 0 (fluid rho 0): Sp and Cr never change
+    // With constant drag, the exact drag over one step of the inertial explicit scheme for the template's
+    // sphere (every sphere is one): v <- decay v + gain (Sp u + F), omega <- spinDecay omega + spinGain
+    // (Cr omega_f + T). Derived from scene_, template_ and plan_.deltaT alone (set by the constructor).
+    struct DragStep {
+        double Sp = 0.0, decay = 1.0, gain = 0.0, Cr = 0.0, spinDecay = 1.0, spinGain = 0.0;
+    };
+    std::optional<DragStep> dragStep_;
     std::vector<Eigen::Vector3d> u_, omegaF_;       // fluid velocity and spin at sphere centres
     std::vector<Eigen::Vector3d> lastDx_, lastTheta_; // increments of the previous step (BDF2, guesses)
     std::vector<Eigen::Vector3d> xStart_;           // positions at the start of the step (watchdog)
+    // The explicit elastic update's watchdog test: the first sphere that failed it (size(): none) and how
+    // far it moved from the fluid's motion, m.
+    struct Runaway {
+        std::size_t sphere = 0;
+        double away = 0.0;
+    } runaway_;
     std::vector<Eigen::Vector3d> externalForce_, externalTorque_;
     std::vector<unsigned char> fixed_;
     std::vector<int> hint_;                         // flow foam: per-sphere tet hint of the locator

@@ -42,6 +42,7 @@ struct Engine::Workspace {
     struct Scratch {
         std::vector<Eigen::Vector3d> r, x, u, w, F, T, dx, th, hx, hth;
         FiberConfiguration cfg;
+        TrussScratch truss;
         std::vector<Eigen::Matrix3d> R0;
         Eigen::VectorXd residual, delta;
         Eigen::MatrixXd rigidModes;

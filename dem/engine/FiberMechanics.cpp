@@ -1,11 +1,11 @@
 #include "FiberMechanics.h"
 
-#include "TrussBond.h"
-
 #include <Eigen/Geometry>
 #include <Eigen/QR>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fnz::dem {
 
@@ -35,21 +35,81 @@ void fiberBondLoads(ParticleStore& store, int fiber, const FiberConfiguration& c
     }
 }
 
-void fiberTrussLoads(ParticleStore& store, int fiber, std::span<Vector3d> F)
+TrussSprings trussSprings(const FiberTemplate& t)
 {
-    const FiberArrays& f = store.fibers;
-    BondArrays& b = store.bonds;
-    const std::vector<Vector3d>& x = store.spheres.x;
-    const int first = f.firstSphere[fiber];
-    for (Vector3d& v : F) v.setZero();
-    const int end = f.firstBond[fiber] + f.bondCount[fiber];
-    for (int m = f.firstBond[fiber]; m < end; ++m) {
-        if (b.broken[m]) continue;
-        const TrussLoad load = trussBondLoad(b.stiffness[m].kn, b.ref[m].L0, x[b.i[m]], x[b.j[m]]);
-        b.stress[m] = {load.normalForce / b.stiffness[m].area, 0.0};
-        F[b.i[m] - first] += load.Fi;
-        F[b.j[m] - first] -= load.Fi;
+    TrussSprings s;
+    if (!t.truss) return s;
+    for (const auto& [li, lj] : t.bonds) {
+        const double L0 = (t.offsets[lj] - t.offsets[li]).norm();
+        const BondStiffness k = bondStiffness(t.material, t.bondRadius, L0);
+        s.i.push_back(li);
+        s.j.push_back(lj);
+        s.restLength.push_back(L0);
+        s.inverseRestLength.push_back(1.0 / L0);
+        s.stiffness.push_back(k.kn);
+        s.breakTension.push_back(t.material.tensileStrength > 0.0 ? t.material.tensileStrength * k.area
+                                                                  : std::numeric_limits<double>::infinity());
     }
+    const std::size_t spheres = t.offsets.size();
+    s.incidentStart.assign(spheres + 1, 0);
+    for (std::size_t m = 0; m < s.size(); ++m) {
+        ++s.incidentStart[s.i[m] + 1];
+        ++s.incidentStart[s.j[m] + 1];
+    }
+    for (std::size_t k = 0; k < spheres; ++k) s.incidentStart[k + 1] += s.incidentStart[k];
+    s.incident.resize(2 * s.size());
+    s.incidentSign.resize(2 * s.size());
+    std::vector<int> fill(s.incidentStart.begin(), s.incidentStart.end() - 1);
+    for (std::size_t m = 0; m < s.size(); ++m)
+        for (const auto& [k, sign] : {std::pair{s.i[m], 1.0}, std::pair{s.j[m], -1.0}}) {
+            s.incident[fill[k]] = static_cast<int>(m);
+            s.incidentSign[fill[k]++] = sign;
+        }
+    return s;
+}
+
+TrussCheck fiberTrussLoads(const TrussSprings& springs, std::span<const Vector3d> x, std::span<unsigned char> broken,
+                           std::span<Vector3d> F, TrussScratch& scratch)
+{
+    const std::size_t n = springs.size();
+    scratch.d.resize(n);
+    for (auto* v : {&scratch.length, &scratch.factor, &scratch.stretch}) v->resize(n);
+    // 1. Separations (broken springs too: their results are not used).
+    for (std::size_t m = 0; m < n; ++m) {
+        scratch.d[m] = x[springs.j[m]] - x[springs.i[m]];
+        scratch.length[m] = scratch.d[m].squaredNorm();
+    }
+    // 2. l = |d|, stretch l - L0, tension kn (l - L0) and tension / l, as packets (IEEE sqrt and division:
+    //    the same values as trussBondLoad's scalar ones).
+    using Array = Eigen::Map<Eigen::ArrayXd>;
+    using ConstArray = Eigen::Map<const Eigen::ArrayXd>;
+    Array length(scratch.length.data(), Eigen::Index(n));
+    length = length.sqrt();
+    Array stretch(scratch.stretch.data(), Eigen::Index(n));
+    stretch = length - ConstArray(springs.restLength.data(), Eigen::Index(n));
+    Array(scratch.factor.data(), Eigen::Index(n)) = ConstArray(springs.stiffness.data(), Eigen::Index(n)) * stretch / length;
+    // 3. Springs broken before this step exert nothing; breakage, the largest strain of the intact springs.
+    TrussCheck check;
+    for (std::size_t m = 0; m < n; ++m) {
+        if (broken[m]) {
+            scratch.factor[m] = 0.0;
+        } else if (springs.stiffness[m] * scratch.stretch[m] > springs.breakTension[m]) {
+            broken[m] = 1;
+            ++check.broken;
+        } else {
+            check.largestStrain = std::max(check.largestStrain, std::abs(scratch.stretch[m]) * springs.inverseRestLength[m]);
+        }
+    }
+    // 4. Per sphere, +-factor d of its springs (force on i, minus it on j) in spring order.
+    for (std::size_t k = 0; k < F.size(); ++k) {
+        Vector3d sum = Vector3d::Zero();
+        for (int e = springs.incidentStart[k]; e < springs.incidentStart[k + 1]; ++e) {
+            const int m = springs.incident[e];
+            sum += (springs.incidentSign[e] * scratch.factor[m]) * scratch.d[m];
+        }
+        F[k] = sum;
+    }
+    return check;
 }
 
 namespace {

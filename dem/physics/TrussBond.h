@@ -12,6 +12,7 @@ namespace fnz::dem {
 struct TrussLoad {
     Eigen::Vector3d Fi = Eigen::Vector3d::Zero(); // force on sphere i (Fj = -Fi)
     double normalForce = 0.0;                     // N, tension positive
+    double stretch = 0.0;                         // l - L0, m
 };
 
 inline TrussLoad trussBondLoad(double kn, double L0, const Eigen::Vector3d& xi, const Eigen::Vector3d& xj)
@@ -19,7 +20,8 @@ inline TrussLoad trussBondLoad(double kn, double L0, const Eigen::Vector3d& xi, 
     const Eigen::Vector3d d = xj - xi;
     const double l = d.norm();
     TrussLoad out;
-    out.normalForce = kn * (l - L0);
+    out.stretch = l - L0;
+    out.normalForce = kn * out.stretch;
     out.Fi = (out.normalForce / l) * d;
     return out;
 }
