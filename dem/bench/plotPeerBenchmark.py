@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Medians of dem/bench/peerBenchmark.csv (runPeerBenchmark.sh): sphere-steps/s per core of fiberDEM and
-LAMMPS at 1 and 2 threads (per wall second / threads, and per CPU second), the ratio fiberDEM / LAMMPS and
-each code's 2-core speed-up; writes peerBenchmark.md and peerBenchmark.png next to the CSV."""
+LAMMPS (and of an older fiberDEM build, fiberDEM-baseline, when the run had one) at 1 and 2 threads (per
+wall second / threads, and per CPU second), the ratios fiberDEM / LAMMPS and fiberDEM / baseline and each
+code's 2-core speed-up; writes peerBenchmark.md and peerBenchmark.png next to the CSV."""
 import csv
 import os
 import statistics
@@ -14,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 path = sys.argv[1]
 rows = list(csv.DictReader(open(path)))
-codes = ["lammps", "fiberDEM"]
+codes = [c for c in ("lammps", "fiberDEM-baseline", "fiberDEM") if any(r["code"] == c for r in rows)]
 metrics = {"wall": "sphereStepsPerSecondPerCore", "cpu": "sphereStepsPerCpuSecond"}
 
 
@@ -45,22 +46,24 @@ with open(base + ".md", "w") as f:
     f.write("\n")
     for t in (1, 2):
         for m, key in metrics.items():
-            a, b = median("fiberDEM", t, key), median("lammps", t, key)
-            if a and b:
-                f.write(f"- ratio fiberDEM / LAMMPS, {t} thread(s), per core ({m}): {a / b:.2f}\n")
+            for other, name in (("lammps", "LAMMPS"), ("fiberDEM-baseline", "fiberDEM-baseline")):
+                a, b = median("fiberDEM", t, key), median(other, t, key)
+                if a and b:
+                    f.write(f"- ratio fiberDEM / {name}, {t} thread(s), per core ({m}): {a / b:.2f}\n")
     loads = [float(r["load1"]) for r in rows]
     f.write(f"- 1-minute load average at the run starts: {min(loads):.2f} .. {max(loads):.2f} (2 cores)\n")
 
 fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
-width = 0.35
+width = 0.8 / len(codes)
 for ax, (m, key) in zip(axes, metrics.items()):
     for k, c in enumerate(codes):
-        xs = [t + (k - 0.5) * width for t in (1, 2) if values(c, t, key)]
+        offset = (k - 0.5 * (len(codes) - 1)) * width
+        xs = [t + offset for t in (1, 2) if values(c, t, key)]
         ys = [median(c, t, key) / 1e6 for t in (1, 2) if values(c, t, key)]
         ax.bar(xs, ys, width, label=c)
         for t in (1, 2):
             pts = [v / 1e6 for v in values(c, t, key)]
-            ax.plot([t + (k - 0.5) * width] * len(pts), pts, "k.", ms=4)
+            ax.plot([t + offset] * len(pts), pts, "k.", ms=4)
     ax.set_xticks([1, 2])
     ax.set_xlabel("threads (LAMMPS: MPI ranks)")
     ax.set_title("per core, " + ("wall time / threads" if m == "wall" else "CPU time"))

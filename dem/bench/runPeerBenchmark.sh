@@ -7,6 +7,8 @@
 # CPU second (user + system time of the timed loop: LAMMPS's "% CPU use" x ranks x loop time, ours from
 # getrusage), which stays meaningful when other work shares the cores. Not niced (short timing runs).
 # Writes dem/bench/peerBenchmark.csv (every run); plotPeerBenchmark.py makes peerBenchmark.md and .png.
+# FNZ_PEER_BASELINE=/path/to/demPeerBench (an older build) adds its runs as code fiberDEM-baseline, right
+# before ours in every repetition, for speed-ups measured in the same sitting.
 # Usage: dem/bench/runPeerBenchmark.sh [build dir] [repetitions] [steps] [warm-up steps]
 #        (defaults: build, 3, 2000, 200; needs the demPeerBench target and lmp on PATH)
 set -e
@@ -34,11 +36,17 @@ for rep in $(seq 1 "$reps"); do
         pct=$(grep 'CPU use with' "$log" | tail -n 1 | awk '{sub("%", "", $1); print $1}')
         awk -v n="$atoms" -v s="$steps" -v t="$t" -v c="$threads" -v p="$pct" -v rep="$rep" -v l="$l" \
             'BEGIN{cpu = t * c * p / 100; printf "lammps,%d,%d,%d,%d,%s,%.4f,%.5g,%.5g,%.5g,%s\n", c, rep, n, s, t, cpu, n*s/t, n*s/t/c, n*s/cpu, l}' | tee -a "$out"
-        l=$(load)
-        row=$(cd "$here/../.." && OMP_NUM_THREADS=$threads "$build/bin/demPeerBench" dem/bench/peerScene "$steps" "$warm")
-        echo "$row" > "$work/ours.$threads.$rep.csv"
-        echo "$row" | awk -F, -v rep="$rep" -v l="$l" \
-            '{printf "fiberDEM,%d,%d,%d,%d,%s,%s,%.5g,%.5g,%.5g,%s\n", $1, rep, $2, $3, $4, $8, $5, $5/$1, $2*$3/$8, l}' | tee -a "$out"
+        codes="fiberDEM"
+        [ -n "$FNZ_PEER_BASELINE" ] && codes="fiberDEM-baseline fiberDEM"
+        for code in $codes; do
+            bin="$build/bin/demPeerBench"
+            [ "$code" = fiberDEM-baseline ] && bin="$FNZ_PEER_BASELINE"
+            l=$(load)
+            row=$(cd "$here/../.." && OMP_NUM_THREADS=$threads "$bin" dem/bench/peerScene "$steps" "$warm")
+            echo "$row" > "$work/$code.$threads.$rep.csv"
+            echo "$row" | awk -F, -v code="$code" -v rep="$rep" -v l="$l" \
+                '{printf "%s,%d,%d,%d,%d,%s,%s,%.5g,%.5g,%.5g,%s\n", code, $1, rep, $2, $3, $4, $8, $5, $5/$1, $2*$3/$8, l}' | tee -a "$out"
+        done
     done
 done
 /usr/bin/python3 "$here/plotPeerBenchmark.py" "$out"

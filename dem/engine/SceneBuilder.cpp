@@ -3,6 +3,7 @@
 #include "Dictionary.h"
 #include "FoamFlow.h"
 #include "InputError.h"
+#include "Parallel.h"
 
 #include <cmath>
 #include <numbers>
@@ -65,7 +66,7 @@ void updateFiberObservables(ParticleStore& s, double bentTolerance)
 {
     const SphereArrays& sp = s.spheres;
     FiberArrays& f = s.fibers;
-    for (std::size_t n = 0; n < f.size(); ++n) {
+    parallelFor(f.size(), serialFibers, [&](std::size_t n) {
         const int first = f.firstSphere[n], count = f.sphereCount[n], m = f.spheresPerRing[n];
         const int rings = count / m;
         auto ringCentroid = [&](int ring) {
@@ -88,7 +89,7 @@ void updateFiberObservables(ParticleStore& s, double bentTolerance)
         for (int k = f.firstBond[n]; k < f.firstBond[n] + f.bondCount[n]; ++k)
             if (s.bonds.broken[k]) state |= fiberBroken;
         f.state[n] = state;
-    }
+    });
 }
 
 } // namespace fnz::dem

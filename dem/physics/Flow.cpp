@@ -7,6 +7,14 @@
 
 namespace fnz::dem {
 
+namespace {
+
+// Points from which the analytic fields are sampled by every thread (below, starting the threads costs
+// more than the loop).
+constexpr std::size_t parallelPoints = 4096;
+
+} // namespace
+
 FlowSample SimpleShear::at(const Eigen::Vector3d& x, double rateFactor) const
 {
     const double g = shearRate * rateFactor;
@@ -70,12 +78,18 @@ void sampleFlow(const Flow& flow, double t, std::span<const Eigen::Vector3d> x, 
                 // The common case without a per-point gradient: u = (g z, 0, 0), omega_f = (0, g/2, 0).
                 const double g = field.shearRate * factor;
                 const Eigen::Vector3d spin(0.0, 0.5 * g, 0.0);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) if (x.size() >= parallelPoints)
+#endif
                 for (std::size_t k = 0; k < x.size(); ++k) {
                     u[k] = Eigen::Vector3d(g * x[k].z(), 0.0, 0.0);
                     omegaF[k] = spin;
                 }
                 return;
             }
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) if (x.size() >= parallelPoints)
+#endif
             for (std::size_t k = 0; k < x.size(); ++k) {
                 const FlowSample s = field.at(x[k], factor);
                 u[k] = s.u;
