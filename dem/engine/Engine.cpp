@@ -54,7 +54,8 @@ Engine::Engine(SceneParams scene) : scene_(std::move(scene)), work_(std::make_un
     plan_ = planTimeStep(scene_, store_);
     constantDrag_ = scene_.fluid.rho == 0.0;
     if (constantDrag_) {
-        // The per-sphere expressions of stepElasticExplicit and dragCoefficients, for the template sphere.
+        // The per-sphere expressions of stepElasticExplicit and dragCoefficients for the template's sphere,
+        // which every sphere is (addFiber), at zero slip: at Re = 0 the coefficients do not depend on it.
         const double d = 2.0 * template_.radius, m = template_.mass, dt = plan_.deltaT;
         const double I = 0.4 * m * template_.radius * template_.radius;
         DragStep c;

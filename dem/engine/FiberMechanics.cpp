@@ -74,7 +74,7 @@ TrussCheck fiberTrussLoads(const TrussSprings& springs, std::span<const Vector3d
     const std::size_t n = springs.size();
     scratch.d.resize(n);
     for (auto* v : {&scratch.length, &scratch.factor, &scratch.stretch}) v->resize(n);
-    // 1. Separations (broken springs too: their results are not used).
+    // 1. Separations and their squared lengths (broken springs too: their results are not used).
     for (std::size_t m = 0; m < n; ++m) {
         scratch.d[m] = x[springs.j[m]] - x[springs.i[m]];
         scratch.length[m] = scratch.d[m].squaredNorm();
