@@ -53,23 +53,7 @@ Engine::Engine(SceneParams scene) : scene_(std::move(scene)), work_(std::make_un
     store_ = buildStore(scene_, &seeding_);
     plan_ = planTimeStep(scene_, store_);
     constantDrag_ = scene_.fluid.rho == 0.0;
-    if (constantDrag_) {
-        // The per-sphere expressions of stepElasticExplicit and dragCoefficients for the template's sphere,
-        // which every sphere is (addFiber), at zero slip: at Re = 0 the coefficients do not depend on it.
-        const double d = 2.0 * template_.radius, m = template_.mass, dt = plan_.deltaT;
-        const double I = 0.4 * m * template_.radius * template_.radius;
-        DragStep c;
-        if (scene_.physics.drag) {
-            c.Sp = schillerNaumannDrag(scene_.fluid, d, Vector3d::Zero()).Sp;
-            c.Cr = scene_.fibers.layout.rotationalDrag ? rotationalDragCoefficient(scene_.fluid, d) : 0.0;
-        }
-        const double x = c.Sp * dt / m, xr = c.Cr * dt / I;
-        c.decay = std::exp(-x);
-        c.gain = dt * phi1(x) / m;
-        c.spinDecay = std::exp(-xr);
-        c.spinGain = dt * phi1(xr) / I;
-        dragStep_ = c;
-    }
+    cacheDragStep();
     walls_ = scene_.domain.planeWalls();
     const FoamField* foam = scene_.flow.foam();
     if (scene_.physics.contacts || scene_.physics.walls)
@@ -107,6 +91,27 @@ Engine::Engine(SceneParams scene) : scene_(std::move(scene)), work_(std::make_un
 }
 
 Engine::~Engine() = default;
+
+void Engine::cacheDragStep()
+{
+    dragStep_.reset();
+    if (!constantDrag_) return;
+    // The per-sphere expressions of stepElasticExplicit and dragCoefficients for the template's sphere,
+    // which every sphere is (addFiber), at zero slip: at Re = 0 the coefficients do not depend on it.
+    const double d = 2.0 * template_.radius, m = template_.mass, dt = plan_.deltaT;
+    const double I = 0.4 * m * template_.radius * template_.radius;
+    DragStep c;
+    if (scene_.physics.drag) {
+        c.Sp = schillerNaumannDrag(scene_.fluid, d, Vector3d::Zero()).Sp;
+        c.Cr = scene_.fibers.layout.rotationalDrag ? rotationalDragCoefficient(scene_.fluid, d) : 0.0;
+    }
+    const double x = c.Sp * dt / m, xr = c.Cr * dt / I;
+    c.decay = std::exp(-x);
+    c.gain = dt * phi1(x) / m;
+    c.spinDecay = std::exp(-xr);
+    c.spinGain = dt * phi1(xr) / I;
+    dragStep_ = c;
+}
 
 void Engine::resizeSphereArrays()
 {
@@ -566,6 +571,10 @@ void Engine::stepElasticExplicit(bool inertial)
         Workspace::Scratch& w = work_->local();
         const int first = f.firstSphere[n], count = f.sphereCount[n];
         if (truss) {
+            // Every fiber is the template's, bond firstBond + t being spring t (the table cannot serve another).
+            if (f.bondCount[n] != static_cast<int>(trussSprings_.size()))
+                fail(static_cast<int>(n), "bonds", std::to_string(f.bondCount[n]) + " bonds, the truss layout has " +
+                                                       std::to_string(trussSprings_.size()));
             const std::span<const Vector3d> x(&s.x[first], count);
             const TrussCheck check = fiberTrussLoads(trussSprings_, x, std::span(&store_.bonds.broken[f.firstBond[n]], f.bondCount[n]),
                                                      std::span(w.F.data(), count), w.truss);

@@ -115,6 +115,7 @@ private:
     void failRunawaySpring(int fiber, std::span<const Eigen::Vector3d> x) const;
     void watchdog();
     void resizeSphereArrays();
+    void cacheDragStep();
     [[noreturn]] void fail(int fiber, const std::string& term, const std::string& what) const;
 
     SceneParams scene_;
@@ -132,7 +133,8 @@ private:
     bool constantDrag_ = false;                     // Re = 0 (fluid rho 0): Sp and Cr never change
     // With constant drag, the exact drag over one step of the inertial explicit scheme for the template's
     // sphere (every sphere is one): v <- decay v + gain (Sp u + F), omega <- spinDecay omega + spinGain
-    // (Cr omega_f + T). Derived from scene_, template_ and plan_.deltaT alone (set by the constructor).
+    // (Cr omega_f + T). Derived from scene_, template_, constantDrag_ and plan_.deltaT alone: cacheDragStep()
+    // (called by the constructor) must run again whenever one of those is replaced.
     struct DragStep {
         double Sp = 0.0, decay = 1.0, gain = 0.0, Cr = 0.0, spinDecay = 1.0, spinGain = 0.0;
     };
