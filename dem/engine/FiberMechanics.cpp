@@ -87,17 +87,25 @@ TrussCheck fiberTrussLoads(const TrussSprings& springs, std::span<const Vector3d
     length = length.sqrt();
     Array stretch(scratch.stretch.data(), Eigen::Index(n));
     stretch = length - ConstArray(springs.restLength.data(), Eigen::Index(n));
-    Array(scratch.factor.data(), Eigen::Index(n)) = ConstArray(springs.stiffness.data(), Eigen::Index(n)) * stretch / length;
+    const ConstArray kn(springs.stiffness.data(), Eigen::Index(n));
+    Array(scratch.factor.data(), Eigen::Index(n)) = kn * stretch / length;
     // 3. Springs broken before this step exert nothing; breakage, the largest strain of the intact springs.
+    //    Usually no spring is broken or breaks (a comparison false for NaN): then one vector pass.
     TrussCheck check;
-    for (std::size_t m = 0; m < n; ++m) {
-        if (broken[m]) {
-            scratch.factor[m] = 0.0;
-        } else if (springs.stiffness[m] * scratch.stretch[m] > springs.breakTension[m]) {
-            broken[m] = 1;
-            ++check.broken;
-        } else {
-            check.largestStrain = std::max(check.largestStrain, std::abs(scratch.stretch[m]) * springs.inverseRestLength[m]);
+    unsigned char anyBroken = 0;
+    for (std::size_t m = 0; m < n; ++m) anyBroken |= broken[m];
+    if (n > 0 && !anyBroken && (kn * stretch <= ConstArray(springs.breakTension.data(), Eigen::Index(n))).all()) {
+        check.largestStrain = (stretch.abs() * ConstArray(springs.inverseRestLength.data(), Eigen::Index(n))).maxCoeff();
+    } else {
+        for (std::size_t m = 0; m < n; ++m) {
+            if (broken[m]) {
+                scratch.factor[m] = 0.0;
+            } else if (springs.stiffness[m] * scratch.stretch[m] > springs.breakTension[m]) {
+                broken[m] = 1;
+                ++check.broken;
+            } else {
+                check.largestStrain = std::max(check.largestStrain, std::abs(scratch.stretch[m]) * springs.inverseRestLength[m]);
+            }
         }
     }
     // 4. Per sphere, +-factor d of its springs (force on i, minus it on j) in spring order.
