@@ -63,12 +63,27 @@ def box_study():
     return out
 
 
+# Strain checks of the friction study: (phi, ar, mu) run to strain 50 as well as to STRAIN.
+FRICTION_STRAIN_CHECKS = ((0.1158, 5.67, 0.67), (0.1158, 10.0, 0.0), (0.1158, 10.0, 0.67))
+
+
 def friction_study():
-    # Fig. 10: friction -> effective Ci for two (volume fraction, aspect ratio) pairs (seed 1).
+    # Fig. 10: friction -> effective Ci for three (volume fraction, aspect ratio) pairs (seed 1), two
+    # concentrations at aspect ratio 5.67 and a second aspect ratio, 10, at the representative 11.58 %.
+    # Aspect ratio 10 in the same box: the layout has 19 rings, 114 spheres, length 65.4 um (37.1 um at
+    # 5.67; dem/README.md "Layout"), 141 fibers. The region distance scales to 32.6 um, half that length
+    # (to 0.1 um, as at 5.67), so the analysed fibers (centroids at |z| < 27.4 um, 46 % of the gap, about 57 %
+    # of the fibers) are those too far from a wall to touch it in any orientation. The gap (120 um) is 1.8
+    # lengths and the periodic edge (160 um) 2.4 lengths: a fiber tumbles without touching both walls and
+    # never meets its own periodic image; the box still makes sense, with a thinner analysed layer.
+    # Strain 20 is a third of the Jeffery period at 10 (2 pi (r + 1/r) = 63 strain units, 37 at 5.67):
+    # hence the strain-50 checks.
     out = []
-    for phi, ar in ((0.1158, 5.67), (0.05, 5.67)):
+    for phi, ar in ((0.1158, 5.67), (0.05, 5.67), (0.1158, 10.0)):
         for mu in (0.0, 0.3, 0.67, 1.5):
             out.append(case(f"phi{phi:g}_ar{ar:g}_mu{mu:g}", mu=mu, phi=phi, ar=ar))
+    for phi, ar, mu in FRICTION_STRAIN_CHECKS:
+        out.append(case(f"phi{phi:g}_ar{ar:g}_mu{mu:g}_strain50", mu=mu, phi=phi, ar=ar, strain=50.0))
     return out
 
 
@@ -96,7 +111,12 @@ def case_dir(c, work):
 
 
 # A run stopped by the overlap watchdog is repeated once with this contacts/maxOverlap (of a sphere
-# diameter; the template has 0.2): the same contact law, a step planned for the larger overlap.
+# diameter). The template foam-cases/shearCell now has 0.3 itself, so cases made from it (the aspect-ratio-10
+# pair) run at 0.3 from the start and read "ok"; the older finished cases ran at the template's former 0.2,
+# and those that stopped were repeated at 0.3 ("ok (maxOverlap 0.3)"). Between the two only the auto step
+# changes (planned for the larger overlap: 9.92e-5 s at 0.2, 8.10e-5 s at 0.3 for aspect ratio 5.67), not the
+# contact law, and shearConvergence.md shows Ci insensitive to the step (within 8e-5 over a factor 8 in it).
+# A case made at 0.3 that stops again at 0.3 repeats the same run and is reported as stopped.
 RETRY_MAX_OVERLAP = 0.3
 
 
@@ -314,21 +334,76 @@ def report_box(rows, base):
     return md
 
 
+def friction_pair_text(phi, ar, ok):
+    """Where the DEM's Ci of one (phi, ar) pair at strain STRAIN departs from Phan-Thien's, from the numbers."""
+    pt = ok[0]["ciPhanThien"]
+    ratio = [r["ciFit"] / pt for r in ok]
+    side = "below" if max(ratio) < 1 else ("above" if min(ratio) > 1 else "on both sides of")
+    lo, hi = ok[0], ok[-1]
+    se = max(r["ciStdError"] for r in ok)
+    text = (f"- phi {phi:g}, ar {ar:g}: DEM {side} Phan-Thien ({pt:.3g}) at every friction, DEM / Phan-Thien "
+            f"{min(ratio):.2g} .. {max(ratio):.2g}; Ci {lo['ciFit']:.2g} at mu {lo['mu']:g} -> {hi['ciFit']:.2g} at mu "
+            f"{hi['mu']:g} (largest bootstrap SE {se:.2g}), A11 {lo['A11']:.3f} -> {hi['A11']:.3f}, "
+            f"A33 {lo['A33']:.3f} -> {hi['A33']:.3f}; Phan-Thien has no friction dependence")
+    bound = [f"{r['mu']:g}" for r in ok if str(r["atSearchBound"]) == "1"]
+    if bound:
+        text += f"; the fit sits at the lower search bound of Ci for mu = {', '.join(bound)} (Ci not resolved)"
+    return text + ".\n"
+
+
 def report_friction(rows, base):
-    md = "# Friction coefficient -> effective Ci (paper's Fig. 10)\n\n"
-    md += table(rows, ["name", "status", "phi", "ar", "mu", "fibersTotal", "regionFibers", "wallSeconds", "ciFit",
-                       "ciStdError", "atSearchBound", "ciPhanThien", "A11", "A33"])
-    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    done = [r for r in rows if is_ok(r)]
+    md = f"# Friction coefficient -> effective Ci (paper's Fig. 10): {len(done)} of {len(rows)} cases finished\n\n"
+    md += table(rows, ["name", "status", "phi", "ar", "mu", "strain", "fibersTotal", "regionFibers", "deltaT",
+                       "wallSeconds", "ciFit", "ciStdError", "atSearchBound", "ciPhanThien", "A11", "A33"])
     pairs = sorted({(r["phi"], r["ar"]) for r in rows})
-    for k, (phi, ar) in enumerate(pairs):
-        ok = sorted([r for r in rows if (r["phi"], r["ar"]) == (phi, ar) and is_ok(r)], key=lambda r: r["mu"])
+    main = {p: sorted([r for r in done if (r["phi"], r["ar"]) == p and r["strain"] == STRAIN], key=lambda r: r["mu"])
+            for p in pairs}
+    md += (f"\nPer pair at strain {STRAIN:g} (wall: fiberDEM's own, one shared core):\n\n"
+           "| phi | ar | fibers | finished | wall s | Ci at mu = ... | bootstrap SE | Phan-Thien | DEM / Phan-Thien |\n"
+           "|---|---|---|---|---|---|---|---|---|\n")
+    for p, ok in main.items():
+        n = len([r for r in rows if (r["phi"], r["ar"]) == p and r["strain"] == STRAIN])
+        if not ok:
+            md += f"| {p[0]:g} | {p[1]:g} | | 0 of {n} | | | | | |\n"
+            continue
+        pt = ok[0]["ciPhanThien"]
+        md += (f"| {p[0]:g} | {p[1]:g} | {ok[0]['fibersTotal']} | {len(ok)} of {n} | "
+               f"{min(r['wallSeconds'] for r in ok):.0f} .. {max(r['wallSeconds'] for r in ok):.0f} | "
+               + ", ".join(f"{r['mu']:g}: {r['ciFit']:.3g}" for r in ok)
+               + f" | {min(r['ciStdError'] for r in ok):.2g} .. {max(r['ciStdError'] for r in ok):.2g} | {pt:.3g} | "
+               f"{min(r['ciFit'] for r in ok) / pt:.2g} .. {max(r['ciFit'] for r in ok) / pt:.2g} |\n")
+    md += "\nWhere DEM and Phan-Thien disagree (computed from the rows above; nothing is tuned):\n\n"
+    for p, ok in main.items():
+        if ok:
+            md += friction_pair_text(p[0], p[1], ok)
+    checks = [r for r in done if r["strain"] != STRAIN]
+    if checks:
+        md += (f"\nStrain checks (the same case to strain {STRAIN:g} and further; steady window: the last half):\n\n"
+               "| phi | ar | mu | strain | Ci | bootstrap SE | A11 | A33 | wall s |\n|---|---|---|---|---|---|---|---|---|\n")
+        for c in sorted(checks, key=lambda r: (r["phi"], r["ar"], r["mu"])):
+            short = [r for r in main[(c["phi"], c["ar"])] if r["mu"] == c["mu"]]
+            for r in short + [c]:
+                md += (f"| {r['phi']:g} | {r['ar']:g} | {r['mu']:g} | {r['strain']:g} | {r['ciFit']:.3g} | "
+                       f"{r['ciStdError']:.2g} | {r['A11']:.3f} | {r['A33']:.3f} | {r['wallSeconds']:.0f} |\n")
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
+    for k, (p, ok) in enumerate(main.items()):
         if not ok:
             continue
-        col = f"C{k}"
-        ax.errorbar([r["mu"] for r in ok], [r["ciFit"] for r in ok], yerr=[r["ciStdError"] for r in ok], fmt="o-",
-                    color=col, capsize=3, label=f"DEM phi {phi:g}, ar {ar:g}")
-        ax.axhline(ok[0]["ciPhanThien"], color=col, ls="--", lw=1, label=f"Phan-Thien {ok[0]['ciPhanThien']:.3g}")
-    finish(fig, base, [(ax, "fiber-fiber friction coefficient", "effective Ci (bar: bootstrap SE)")])
+        col, pt = f"C{k}", ok[0]["ciPhanThien"]
+        mu = [r["mu"] for r in ok]
+        ax[0].errorbar(mu, [r["ciFit"] for r in ok], yerr=[r["ciStdError"] for r in ok], fmt="o-", color=col,
+                       capsize=3, label=f"DEM phi {p[0]:g}, ar {p[1]:g} (strain {STRAIN:g})")
+        ax[0].axhline(pt, color=col, ls="--", lw=1, label=f"Phan-Thien phi {p[0]:g}, ar {p[1]:g}: {pt:.3g}")
+        ax[1].errorbar(mu, [r["ciFit"] / pt for r in ok], yerr=[r["ciStdError"] / pt for r in ok], fmt="o-",
+                       color=col, capsize=3, label=f"phi {p[0]:g}, ar {p[1]:g}")
+        ext = [r for r in checks if (r["phi"], r["ar"]) == p]
+        if ext:
+            ax[0].plot([r["mu"] for r in ext], [r["ciFit"] for r in ext], "s", mfc="none", color=col, ms=8,
+                       label=f"same, strain {ext[0]['strain']:g}")
+    ax[1].axhline(1.0, color="k", ls="--", lw=1, label="Phan-Thien")
+    finish(fig, base, [(ax[0], "fiber-fiber friction coefficient", "effective Ci (bar: bootstrap SE)"),
+                       (ax[1], "fiber-fiber friction coefficient", "DEM Ci / Phan-Thien Ci")])
     return md
 
 
