@@ -80,7 +80,7 @@ for a, x, label, only in panels:
     a.set_xlabel(label)
     a.set_ylabel("outlet A_zz (DEM, +- SE)")
     a.grid(alpha=0.3)
-    a.legend(fontsize=8, loc="upper left")
+    a.legend(fontsize=8, loc="upper left" if x == "cells" else "best")
     if x == "cells":  # the flow's own convergence: streamline Folgar-Tucker on the same meshes (right axis)
         ft = sorted((r["cells"], r["streamlineAzz"]) for r in rows if axisOf(r) in ("mesh", "default"))
         b = a.twinx()
