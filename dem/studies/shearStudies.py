@@ -63,8 +63,9 @@ def box_study():
     return out
 
 
-# Strain checks of the friction study: (phi, ar, mu) run to strain 50 as well as to STRAIN.
-FRICTION_STRAIN_CHECKS = ((0.1158, 5.67, 0.67), (0.1158, 10.0, 0.0), (0.1158, 10.0, 0.67))
+# Strain checks of the friction study: (phi, ar, mu) run to strain 50 as well as to STRAIN; at aspect ratio 10
+# all four frictions (strain 20 is not steady there: see friction_study).
+FRICTION_STRAIN_CHECKS = ((0.1158, 5.67, 0.67),) + tuple((0.1158, 10.0, mu) for mu in (0.0, 0.3, 0.67, 1.5))
 
 
 def friction_study():
@@ -334,17 +335,17 @@ def report_box(rows, base):
     return md
 
 
-def friction_pair_text(phi, ar, ok):
-    """Where the DEM's Ci of one (phi, ar) pair at strain STRAIN departs from Phan-Thien's, from the numbers."""
+def friction_pair_text(phi, ar, strain, ok):
+    """Where the DEM's Ci of one (phi, ar) pair at one strain departs from Phan-Thien's, from the numbers."""
     pt = ok[0]["ciPhanThien"]
     ratio = [r["ciFit"] / pt for r in ok]
     side = "below" if max(ratio) < 1 else ("above" if min(ratio) > 1 else "on both sides of")
     lo, hi = ok[0], ok[-1]
     se = max(r["ciStdError"] for r in ok)
-    text = (f"- phi {phi:g}, ar {ar:g}: DEM {side} Phan-Thien ({pt:.3g}) at every friction, DEM / Phan-Thien "
-            f"{min(ratio):.2g} .. {max(ratio):.2g}; Ci {lo['ciFit']:.2g} at mu {lo['mu']:g} -> {hi['ciFit']:.2g} at mu "
-            f"{hi['mu']:g} (largest bootstrap SE {se:.2g}), A11 {lo['A11']:.3f} -> {hi['A11']:.3f}, "
-            f"A33 {lo['A33']:.3f} -> {hi['A33']:.3f}; Phan-Thien has no friction dependence")
+    text = (f"- phi {phi:g}, ar {ar:g}, strain {strain:g}: DEM {side} Phan-Thien ({pt:.3g}) at every friction, "
+            f"DEM / Phan-Thien {min(ratio):.2g} .. {max(ratio):.2g}; Ci {lo['ciFit']:.2g} at mu {lo['mu']:g} -> "
+            f"{hi['ciFit']:.2g} at mu {hi['mu']:g} (largest bootstrap SE {se:.2g}), A11 {lo['A11']:.3f} -> "
+            f"{hi['A11']:.3f}, A33 {lo['A33']:.3f} -> {hi['A33']:.3f}; Phan-Thien has no friction dependence")
     bound = [f"{r['mu']:g}" for r in ok if str(r["atSearchBound"]) == "1"]
     if bound:
         text += f"; the fit sits at the lower search bound of Ci for mu = {', '.join(bound)} (Ci not resolved)"
@@ -356,52 +357,58 @@ def report_friction(rows, base):
     md = f"# Friction coefficient -> effective Ci (paper's Fig. 10): {len(done)} of {len(rows)} cases finished\n\n"
     md += table(rows, ["name", "status", "phi", "ar", "mu", "strain", "fibersTotal", "regionFibers", "deltaT",
                        "wallSeconds", "ciFit", "ciStdError", "atSearchBound", "ciPhanThien", "A11", "A33"])
-    pairs = sorted({(r["phi"], r["ar"]) for r in rows})
-    main = {p: sorted([r for r in done if (r["phi"], r["ar"]) == p and r["strain"] == STRAIN], key=lambda r: r["mu"])
-            for p in pairs}
-    md += (f"\nPer pair at strain {STRAIN:g} (wall: fiberDEM's own, one shared core):\n\n"
-           "| phi | ar | fibers | finished | wall s | Ci at mu = ... | bootstrap SE | Phan-Thien | DEM / Phan-Thien |\n"
-           "|---|---|---|---|---|---|---|---|---|\n")
-    for p, ok in main.items():
-        n = len([r for r in rows if (r["phi"], r["ar"]) == p and r["strain"] == STRAIN])
+    keys = sorted({(r["phi"], r["ar"], r["strain"]) for r in rows})
+    groups = {k: sorted([r for r in done if (r["phi"], r["ar"], r["strain"]) == k], key=lambda r: r["mu"]) for k in keys}
+    md += ("\nPer pair and strain (wall: fiberDEM's own, one shared core; steady window: the last half of the strain):\n\n"
+           "| phi | ar | strain | fibers | finished | wall s | Ci at mu = ... | bootstrap SE | Phan-Thien | DEM / Phan-Thien |\n"
+           "|---|---|---|---|---|---|---|---|---|---|\n")
+    for k, ok in groups.items():
+        n = len([r for r in rows if (r["phi"], r["ar"], r["strain"]) == k])
         if not ok:
-            md += f"| {p[0]:g} | {p[1]:g} | | 0 of {n} | | | | | |\n"
+            md += f"| {k[0]:g} | {k[1]:g} | {k[2]:g} | | 0 of {n} | | | | | |\n"
             continue
         pt = ok[0]["ciPhanThien"]
-        md += (f"| {p[0]:g} | {p[1]:g} | {ok[0]['fibersTotal']} | {len(ok)} of {n} | "
+        md += (f"| {k[0]:g} | {k[1]:g} | {k[2]:g} | {ok[0]['fibersTotal']} | {len(ok)} of {n} | "
                f"{min(r['wallSeconds'] for r in ok):.0f} .. {max(r['wallSeconds'] for r in ok):.0f} | "
                + ", ".join(f"{r['mu']:g}: {r['ciFit']:.3g}" for r in ok)
                + f" | {min(r['ciStdError'] for r in ok):.2g} .. {max(r['ciStdError'] for r in ok):.2g} | {pt:.3g} | "
                f"{min(r['ciFit'] for r in ok) / pt:.2g} .. {max(r['ciFit'] for r in ok) / pt:.2g} |\n")
     md += "\nWhere DEM and Phan-Thien disagree (computed from the rows above; nothing is tuned):\n\n"
-    for p, ok in main.items():
-        if ok:
-            md += friction_pair_text(p[0], p[1], ok)
-    checks = [r for r in done if r["strain"] != STRAIN]
-    if checks:
-        md += (f"\nStrain checks (the same case to strain {STRAIN:g} and further; steady window: the last half):\n\n"
-               "| phi | ar | mu | strain | Ci | bootstrap SE | A11 | A33 | wall s |\n|---|---|---|---|---|---|---|---|---|\n")
-        for c in sorted(checks, key=lambda r: (r["phi"], r["ar"], r["mu"])):
-            short = [r for r in main[(c["phi"], c["ar"])] if r["mu"] == c["mu"]]
-            for r in short + [c]:
-                md += (f"| {r['phi']:g} | {r['ar']:g} | {r['mu']:g} | {r['strain']:g} | {r['ciFit']:.3g} | "
-                       f"{r['ciStdError']:.2g} | {r['A11']:.3f} | {r['A33']:.3f} | {r['wallSeconds']:.0f} |\n")
+    for k, ok in groups.items():
+        if len(ok) > 1:
+            md += friction_pair_text(*k, ok)
+    longer = [r for r in done if r["strain"] != STRAIN]
+    if longer:
+        md += (f"\nStrain {STRAIN:g} against longer runs of the same case (same seed, same initial state):\n\n"
+               f"| phi | ar | mu | Ci at strain {STRAIN:g} | Ci longer | SE {STRAIN:g} | SE longer | A11 {STRAIN:g} | A11 longer | A33 {STRAIN:g} | A33 longer |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|\n")
+        for c in sorted(longer, key=lambda r: (r["phi"], r["ar"], r["mu"])):
+            short = groups.get((c["phi"], c["ar"], STRAIN), [])
+            r = next((x for x in short if x["mu"] == c["mu"]), None)
+            if r is None:
+                continue
+            md += (f"| {c['phi']:g} | {c['ar']:g} | {c['mu']:g} | {r['ciFit']:.3g} | {c['ciFit']:.3g} | "
+                   f"{r['ciStdError']:.2g} | {c['ciStdError']:.2g} | {r['A11']:.3f} | {c['A11']:.3f} | "
+                   f"{r['A33']:.3f} | {c['A33']:.3f} |\n")
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
-    for k, (p, ok) in enumerate(main.items()):
+    pairs = sorted({k[:2] for k in keys})
+    for k, ok in groups.items():
         if not ok:
             continue
-        col, pt = f"C{k}", ok[0]["ciPhanThien"]
+        col, pt = f"C{pairs.index(k[:2])}", ok[0]["ciPhanThien"]
+        style = "o-" if k[2] == STRAIN else "s:"
         mu = [r["mu"] for r in ok]
-        ax[0].errorbar(mu, [r["ciFit"] for r in ok], yerr=[r["ciStdError"] for r in ok], fmt="o-", color=col,
-                       capsize=3, label=f"DEM phi {p[0]:g}, ar {p[1]:g} (strain {STRAIN:g})")
-        ax[0].axhline(pt, color=col, ls="--", lw=1, label=f"Phan-Thien phi {p[0]:g}, ar {p[1]:g}: {pt:.3g}")
-        ax[1].errorbar(mu, [r["ciFit"] / pt for r in ok], yerr=[r["ciStdError"] / pt for r in ok], fmt="o-",
-                       color=col, capsize=3, label=f"phi {p[0]:g}, ar {p[1]:g}")
-        ext = [r for r in checks if (r["phi"], r["ar"]) == p]
-        if ext:
-            ax[0].plot([r["mu"] for r in ext], [r["ciFit"] for r in ext], "s", mfc="none", color=col, ms=8,
-                       label=f"same, strain {ext[0]['strain']:g}")
+        lab = f"phi {k[0]:g}, ar {k[1]:g}, strain {k[2]:g}"
+        ax[0].errorbar(mu, [r["ciFit"] for r in ok], yerr=[r["ciStdError"] for r in ok], fmt=style, color=col,
+                       mfc="none" if k[2] != STRAIN else col, capsize=3, label="DEM " + lab)
+        ax[1].errorbar(mu, [r["ciFit"] / pt for r in ok], yerr=[r["ciStdError"] / pt for r in ok], fmt=style,
+                       color=col, mfc="none" if k[2] != STRAIN else col, capsize=3, label=lab)
+        if k[2] == STRAIN:
+            ax[0].axhline(pt, color=col, ls="--", lw=1, label=f"Phan-Thien phi {k[0]:g}, ar {k[1]:g}: {pt:.3g}")
     ax[1].axhline(1.0, color="k", ls="--", lw=1, label="Phan-Thien")
+    top = max([r["ciPhanThien"] for r in done] + [r["ciFit"] + r["ciStdError"] for r in done], default=0.0)
+    ax[0].set_ylim(top=1.9 * top)  # room for the legend above the Phan-Thien lines
+    ax[1].set_ylim(top=1.9)
     finish(fig, base, [(ax[0], "fiber-fiber friction coefficient", "effective Ci (bar: bootstrap SE)"),
                        (ax[1], "fiber-fiber friction coefficient", "DEM Ci / Phan-Thien Ci")])
     return md
@@ -480,7 +487,8 @@ def main():
         write_csv(rows, base + ".csv")
         md = REPORTS[study](rows, base)
         cmd = f"dem/studies/runShearStudies.sh {' '.join(studies)}"
-        md += (f"\nCommand: `{cmd}` (fiberDEM and fiberPost of commit {snapshot(build)}, one thread per case, "
+        md += (f"\nCommand: `{cmd}` (written at commit {snapshot(build)} of the build's checkout; finished cases "
+               f"are reused, so older rows keep the binaries that ran them; one thread per case, "
                f"{jobs} cases at a time, nice 10, on a 2-core machine shared with other work; wall times are "
                f"fiberDEM's own (stepping + output) on one shared core).\n")
         open(base + ".md", "w").write(md)
