@@ -165,7 +165,8 @@ def stop_text(d, code):
     log = os.path.join(d, "log.fiberDEM")
     m = re.search(r"error: numerical failure at step (\d+) \(t = (\S+) s\).*term '([^']*)'", open(log).read())
     what = f" at strain {float(m.group(2)) * SHEAR_RATE:.1f}, term '{m.group(3)}'" if m else ""
-    return f"fiberDEM stopped ({code}){what}"
+    retried = os.path.exists(os.path.join(d, "retried"))
+    return f"fiberDEM stopped ({code}){what}" + (f" (retried, maxOverlap {RETRY_MAX_OVERLAP:g})" if retried else "")
 
 
 def run_case(c, work, build, report_only):
