@@ -6,6 +6,7 @@
 #include "CaseRunner.h"
 #include "DemTestSupport.h"
 #include "FiberFile.h"
+#include "FrameComparison.h"
 #include "InputError.h"
 #include "NozzleTestSupport.h"
 #include "Parallel.h"
@@ -99,34 +100,6 @@ void requireBitForBitRestart(const std::string& text, double stopFraction, int t
     requireSameState(whole, resumed);
 }
 
-std::vector<fnz::io::FiberFrame> frames(const fs::path& c)
-{
-    const fnz::io::FiberFileReader reader(c / "dem/fibers.h5");
-    std::vector<fnz::io::FiberFrame> out;
-    for (std::size_t k = 0; k < reader.frameCount(); ++k) out.push_back(reader.frame(k, true));
-    return out;
-}
-
-void requireSameFrames(const std::vector<fnz::io::FiberFrame>& a, const std::vector<fnz::io::FiberFrame>& b)
-{
-    REQUIRE(a.size() == b.size());
-    for (std::size_t k = 0; k < a.size(); ++k) {
-        INFO("frame " << k);
-        CHECK(a[k].time == b[k].time);
-        CHECK(a[k].step == b[k].step);
-        CHECK(a[k].fiberId == b[k].fiberId);
-        CHECK(a[k].position == b[k].position);
-        CHECK(a[k].velocity == b[k].velocity);
-        CHECK(a[k].angularVelocity == b[k].angularVelocity);
-        CHECK(a[k].orientation == b[k].orientation);
-        CHECK(a[k].contacts == b[k].contacts);
-        CHECK(a[k].contactForce == b[k].contactForce);
-        CHECK(a[k].wallForce == b[k].wallForce);
-        CHECK(a[k].sphereContactForce == b[k].sphereContactForce);
-        CHECK(a[k].bondState == b[k].bondState);
-    }
-}
-
 // runCase stopped after each of `stops` (as a signal would stop it) and rerun until it completes.
 void runInterrupted(const fs::path& c, const std::vector<long>& stops, std::ostringstream& log)
 {
@@ -183,12 +156,12 @@ TEST_CASE("an interrupted fiberDEM run rerun writes the frames of an uninterrupt
     CHECK_THAT(cutLog.str(), Contains("continuing from"));
     CHECK_FALSE(fs::exists(dem::checkpointFile(cut)));
     CHECK_FALSE(fs::exists(cut / "dem/fibers.h5.old"));
-    requireSameFrames(frames(whole), frames(cut));
+    requireSameFrames(allFrames(cut), allFrames(whole));
     // The ParaView companion lists every frame twice (spheres and fiber axes).
     const std::string xmf = readText(cut / "dem/fibers.xmf");
     std::size_t times = 0;
     for (std::size_t at = xmf.find("<Time "); at != std::string::npos; at = xmf.find("<Time ", at + 1)) ++times;
-    CHECK(times == 2 * frames(cut).size());
+    CHECK(times == 2 * allFrames(cut).size());
 }
 
 TEST_CASE("checkpoints of another scene, corrupt checkpoints and -fresh", "[dem][restart][errors]")
@@ -275,5 +248,5 @@ contacts { youngsModulus 1e8; maxOverlap 0.5; }
     runInterrupted(cut, {sum.steps / 3, exitStep}, log);
     CHECK(readText(cut / "dem/exits.csv") == exits);
     CHECK(readText(cut / "dem/balance.csv") == readText(whole / "dem/balance.csv"));
-    requireSameFrames(frames(whole), frames(cut));
+    requireSameFrames(allFrames(cut), allFrames(whole));
 }

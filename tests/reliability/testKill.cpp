@@ -2,6 +2,7 @@
 // at random moments of a run that writes a frame every step; dem/fibers.h5 must then be readable by
 // the project's reader (FiberFileReader) up to its last complete frame and by h5dump.
 #include "FiberFile.h"
+#include "FrameComparison.h"
 #include "InputError.h"
 #include "ReliabilityCases.h"
 
@@ -175,28 +176,6 @@ std::string restartScene()
            "time { endTime 0.06; writeInterval 0.003; deltaT auto; }\n"
            "physics { contacts on; walls on; periodic on; }\n"
            "checkpoint { interval 0.001; wallInterval 0; }\n";
-}
-
-std::vector<fnz::io::FiberFrame> allFrames(const fs::path& c)
-{
-    const fnz::io::FiberFileReader reader(c / "dem/fibers.h5");
-    std::vector<fnz::io::FiberFrame> out;
-    for (std::size_t k = 0; k < reader.frameCount(); ++k) out.push_back(reader.frame(k, true));
-    return out;
-}
-
-// Every frame of a restarted run equals the uninterrupted run's, exactly.
-void requireSameFrames(const std::vector<fnz::io::FiberFrame>& got, const std::vector<fnz::io::FiberFrame>& expected)
-{
-    REQUIRE(got.size() == expected.size());
-    for (std::size_t k = 0; k < got.size(); ++k) {
-        INFO("frame " << k);
-        CHECK(got[k].step == expected[k].step);
-        CHECK(got[k].position == expected[k].position);
-        CHECK(got[k].velocity == expected[k].velocity);
-        CHECK(got[k].angularVelocity == expected[k].angularVelocity);
-        CHECK(got[k].contactForce == expected[k].contactForce);
-    }
 }
 
 } // namespace
