@@ -4,7 +4,8 @@
 add_library(fnz_foamio
   foam/Tokenizer.cpp
   foam/Dictionary.cpp
-  foam/TextFile.cpp)
+  foam/TextFile.cpp
+  foam/TransportModel.cpp)
 target_include_directories(fnz_foamio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/foam)
 target_link_libraries(fnz_foamio PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB fnz_warnings)
 

@@ -48,7 +48,7 @@ Engine::Engine(SceneParams scene) : scene_(std::move(scene)), work_(std::make_un
     template_ = fiberTemplate(scene_);
     trussSprings_ = trussSprings(template_);
     store_ = buildStore(scene_, &seeding_);
-    constantDrag_ = scene_.fluid.rho == 0.0;
+    constantDrag_ = scene_.fluid.rho == 0.0 && !scene_.fluid.melt;
     walls_ = scene_.domain.planeWalls();
     const FoamField* foam = scene_.flow.foam();
     std::vector<TimeStepLimit> contactLimits;
@@ -71,8 +71,8 @@ Engine::Engine(SceneParams scene) : scene_(std::move(scene)), work_(std::make_un
     const double length = scene_.fibers.layout.length();
     const double runaway = runawayLengths * length + plan_.deltaT * scene_.flow.speedScale(length);
     runawayDistance2_ = runaway * runaway;
-    sampleFlow(scene_.flow, time_, store_.spheres.x, u_, omegaF_, hint_, outside_);
-    dragCoefficients();
+    sampleFlowAndDrag(time_);
+    if (constantDrag_) dragCoefficients();
     if (scene_.fibers.inertia && scene_.fibers.seeding.seeded()) {
         // Seeded inertial fibers start moving with the flow at their spheres (rigid: at the centroid).
         SphereArrays& s = store_.spheres;
@@ -150,7 +150,7 @@ void Engine::step()
 {
     updateNeighbors();
     if (!explicitElastic()) xStart_ = store_.spheres.x; // the explicit elastic update tests its spheres itself
-    sampleFlowAndDrag();
+    sampleFlowAndDrag(time_);
     accumulateLoads();
     integrate();
     trackAffineMotion();
@@ -184,13 +184,14 @@ void Engine::rebuildCandidates(double skin)
     ++contactStats_.neighborBuilds;
 }
 
-void Engine::sampleFlowAndDrag()
+void Engine::sampleFlowAndDrag(double t)
 {
-    // Flow at the sphere centres, drag coefficients (Schiller-Naumann on the current slip) and the plane
-    // walls, which move with the flow at their plane.
-    sampleFlow(scene_.flow, time_, store_.spheres.x, u_, omegaF_, hint_, outside_);
+    // Flow at the sphere centres, drag coefficients (Schiller-Naumann on the last step's slip, at the local
+    // viscosity) and the plane walls, which move with the flow at their plane.
+    if (scene_.fluid.melt) shearRate_.resize(store_.spheres.size());
+    sampleFlow(scene_.flow, t, store_.spheres.x, u_, omegaF_, hint_, outside_, shearRate_);
     if (!constantDrag_) dragCoefficients();
-    for (PlaneWall& w : walls_) w.velocity = sampleFlowAt(scene_.flow, time_, w.point).u;
+    for (PlaneWall& w : walls_) w.velocity = sampleFlowAt(scene_.flow, t, w.point).u;
 }
 
 void Engine::accumulateLoads()
@@ -300,17 +301,30 @@ bool Engine::explicitElastic() const
            (scene_.time.scheme == TimeScheme::euler || scene_.time.scheme == TimeScheme::exponential);
 }
 
-void Engine::dragCoefficients()
+const std::vector<Vector3d>& Engine::stepVelocities() const
+{
+    // Rigid inertialess fibers keep the store's velocities for output only; the step's mean motion is stepV_.
+    const bool meanMotion = scene_.fibers.model == FiberModel::rigid && !scene_.fibers.inertia;
+    return meanMotion ? stepV_ : store_.spheres.v;
+}
+
+void Engine::sphereDrag(std::size_t k, const Vector3d& slip)
 {
     const SphereArrays& s = store_.spheres;
+    const FluidParams fluid = scene_.fluid.melt ? localFluid(scene_.fluid, shearRate_[k]) : scene_.fluid;
+    const double d = 2.0 * s.radius[k];
+    Sp_[k] = schillerNaumannDrag(fluid, d, slip).Sp;
+    Cr_[k] = scene_.fibers.layout.rotationalDrag ? rotationalDragCoefficient(fluid, d) : 0.0;
+    if (!std::isfinite(Sp_[k]) || !(Sp_[k] > 0.0))
+        fail(s.fiber[k], "drag", "drag coefficient " + std::to_string(Sp_[k]) + " kg/s (viscosity " +
+                                     std::to_string(fluid.mu) + " Pa s): expected positive and finite");
+}
+
+void Engine::dragCoefficients()
+{
     if (!scene_.physics.drag) return;
-    const bool rotational = scene_.fibers.layout.rotationalDrag;
-    parallelFor(s.size(), serialSpheres, [&](std::size_t k) {
-        const double d = 2.0 * s.radius[k];
-        Sp_[k] = schillerNaumannDrag(scene_.fluid, d, u_[k] - s.v[k]).Sp;
-        Cr_[k] = rotational ? rotationalDragCoefficient(scene_.fluid, d) : 0.0;
-        if (!std::isfinite(Sp_[k])) fail(s.fiber[k], "drag", "non-finite drag coefficient");
-    });
+    const std::vector<Vector3d>& v = stepVelocities();
+    parallelFor(store_.spheres.size(), serialSpheres, [&](std::size_t k) { sphereDrag(k, u_[k] - v[k]); });
 }
 
 void Engine::wrapPeriodic()
@@ -467,9 +481,7 @@ void Engine::stepRigidConstrained()
         for (int part = 0; part < parts && ok; ++part) {
             const double t = time_ + part * dt / parts;
             if (part > 0) {
-                sampleFlow(scene_.flow, t, store_.spheres.x, u_, omegaF_, hint_, outside_);
-                if (!constantDrag_) dragCoefficients();
-                for (PlaneWall& w : walls_) w.velocity = sampleFlowAt(scene_.flow, t, w.point).u;
+                sampleFlowAndDrag(t);
                 updateNeighbors(false);
             }
             ok = constrainedMotion(t, dt / parts, parts >= maxConstrainedParts);
@@ -485,9 +497,7 @@ void Engine::stepRigidConstrained()
         store_.fibers.centroid = c0;
         store_.fibers.attitude = a0;
         if (contactStats_.neighborBuilds != builds) rebuildCandidates(); // lists of the positions restored
-        sampleFlow(scene_.flow, time_, store_.spheres.x, u_, omegaF_, hint_, outside_);
-        if (!constantDrag_) dragCoefficients();
-        for (PlaneWall& w : walls_) w.velocity = sampleFlowAt(scene_.flow, time_, w.point).u;
+        sampleFlowAndDrag(time_);
     }
 }
 
@@ -534,8 +544,10 @@ int Engine::insertFiber(const Vector3d& centre, const Quaterniond& attitude)
     SphereArrays& s = store_.spheres;
     const int first = f.firstSphere[n], count = f.sphereCount[n];
     const std::span<const Vector3d> x(&s.x[first], count);
+    if (scene_.fluid.melt) shearRate_.resize(s.size());
     sampleFlow(scene_.flow, time_, x, std::span(&u_[first], count), std::span(&omegaF_[first], count),
-               std::span(&hint_[first], count), std::span(&outside_[first], count));
+               std::span(&hint_[first], count), std::span(&outside_[first], count),
+               scene_.fluid.melt ? std::span(&shearRate_[first], count) : std::span<double>());
     for (int k = first; k < first + count; ++k) {
         s.v[k] = stepV_[k] = u_[k];
         s.omega[k] = stepOmega_[k] = omegaF_[k];
@@ -544,10 +556,7 @@ int Engine::insertFiber(const Vector3d& centre, const Quaterniond& attitude)
         lastDx_[k] = plan_.deltaT * u_[k];
         lastTheta_[k] = plan_.deltaT * omegaF_[k];
         xStart_[k] = s.x[k];
-        if (scene_.physics.drag) {
-            Sp_[k] = schillerNaumannDrag(scene_.fluid, 2.0 * s.radius[k], Vector3d::Zero()).Sp;
-            Cr_[k] = scene_.fibers.layout.rotationalDrag ? rotationalDragCoefficient(scene_.fluid, 2.0 * s.radius[k]) : 0.0;
-        }
+        if (scene_.physics.drag) sphereDrag(k, Vector3d::Zero());
     }
     return n;
 }

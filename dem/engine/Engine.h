@@ -94,6 +94,8 @@ public:
     const ContactCandidates* contactCandidates() const { return candidates_.get(); }
     // Constraint laws: each fiber's (V, Omega) about its centroid under the loads of the last solve.
     const std::vector<Vector6d>& constrainedVelocity() const { return fiberVelocity_; }
+    // Translational drag coefficient Sp (kg/s) of every sphere at the start of the last step.
+    const std::vector<double>& dragCoefficient() const { return Sp_; }
     // Contact force and torque on every sphere at the start of the last step (zero without contacts).
     const std::vector<Eigen::Vector3d>& contactForce() const { return contactF_; }
     const std::vector<Eigen::Vector3d>& contactTorque() const { return contactT_; }
@@ -129,12 +131,18 @@ private:
     // watchdog and the step's start positions see the unwrapped motion).
     void updateNeighbors(bool wrap = true);
     void rebuildCandidates(double skin = 0.0);
-    void sampleFlowAndDrag();
+    // Flow at every sphere at time t, the drag coefficients there and the plane walls' velocities.
+    void sampleFlowAndDrag(double t);
     void accumulateLoads();
     void integrate();
     void trackAffineMotion();
 
     void dragCoefficients();
+    // Sp_ and Cr_ of sphere k for slip velocity `slip`, at the local viscosity (fluid/viscosity transportModel:
+    // at shearRate_[k]).
+    void sphereDrag(std::size_t k, const Eigen::Vector3d& slip);
+    // The velocities the spheres moved with over the last step (see contactInputs).
+    const std::vector<Eigen::Vector3d>& stepVelocities() const;
     void wrapPeriodic();
     void contactLoads();
     ContactInputs contactInputs() const;
@@ -188,7 +196,10 @@ private:
     ContactStats contactStats_;
 
     std::vector<double> Sp_, Cr_;                   // drag coefficients per sphere
-    bool constantDrag_ = false;                     // Re = 0 (fluid rho 0): Sp and Cr never change
+    bool constantDrag_ = false;                     // Re = 0 (fluid rho 0), constant mu: Sp and Cr never change
+    // fluid/viscosity transportModel: the effective shear rate at each sphere at the last full sampling (not
+    // part of the state: every drag evaluation samples it first).
+    std::vector<double> shearRate_;
     // With constant drag, the exact drag over one step of the inertial explicit scheme for the template's
     // sphere (every sphere is one): v <- decay v + gain (Sp u + F), omega <- spinDecay omega + spinGain
     // (Cr omega_f + T). Derived from scene_, template_, constantDrag_ and plan_.deltaT alone: cacheDragStep()

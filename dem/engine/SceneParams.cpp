@@ -453,6 +453,33 @@ void checkSuspension(const Dictionary& d, const SceneParams& s)
 
 } // namespace
 
+namespace {
+
+// fluid { mu; rho; viscosity constant | transportModel; }: the drag's viscosity is mu everywhere, or the flow
+// case's melt (constant/transportProperties) at each sphere's sampled shear rate.
+FluidParams parseFluid(const Dictionary& fluid, const Flow& flow)
+{
+    fluid.requireOnly({"mu", "rho", "viscosity"});
+    FluidParams p;
+    p.rho = fluid.getInRange("rho", 0.0, 1e5, "kg/m3");
+    const bool local = fluid.found("viscosity") && fluid.getChoice("viscosity", {"constant", "transportModel"}) == "transportModel";
+    if (!local) {
+        p.mu = fluid.getInRange("mu", 1e-6, 1e9, "Pa s");
+        return p;
+    }
+    const FoamField* foam = flow.foam();
+    if (!foam) fluid.fail("viscosity", "transportModel takes the viscosity from the flow case, but flow/type is not foam: "
+                                       "expected constant (with fluid/mu)");
+    if (fluid.found("mu"))
+        fluid.fail("mu", "is given, but fluid/viscosity transportModel takes the viscosity from " +
+                             (foam->settings().caseDir / "constant" / "transportProperties").string() + ": remove mu");
+    p.melt = foam::readMeltViscosity(foam->settings().caseDir / "constant" / "transportProperties");
+    p.mu = p.melt->mu0;
+    return p;
+}
+
+} // namespace
+
 SceneParams parseScene(const Dictionary& d)
 {
     d.requireOnly({"flow", "fluid", "fibers", "time", "physics", "contacts", "domain", "checkpoint", "interactions"});
@@ -462,10 +489,7 @@ SceneParams parseScene(const Dictionary& d)
     s.fibers = parseFibers(d.subDict("fibers"));
     if (d.found("physics") && !d.isDict("physics")) d.fail("physics", "expected a sub-dictionary { drag on; ... }");
     s.physics = parsePhysics(d.findDict("physics"), s.fibers.model);
-    const Dictionary& fluid = d.subDict("fluid");
-    fluid.requireOnly({"mu", "rho"});
-    s.fluid.mu = fluid.getInRange("mu", 1e-6, 1e9, "Pa s");
-    s.fluid.rho = fluid.getInRange("rho", 0.0, 1e5, "kg/m3");
+    s.fluid = parseFluid(d.subDict("fluid"), s.flow);
     s.time = parseTime(d.subDict("time"), s.fibers);
     if (d.found("contacts") && !d.isDict("contacts")) d.fail("contacts", "expected a sub-dictionary { friction ...; }");
     s.contacts = parseContacts(d.findDict("contacts"));
@@ -546,7 +570,10 @@ std::string effectiveSceneText(const SceneParams& s)
         w.entry("type", "uniaxialExtension").entry("extensionRate", std::get<UniaxialExtension>(s.flow.field).extensionRate);
     }
     w.entry("rampTime", s.flow.rampTime).endDict();
-    w.beginDict("fluid").entry("mu", s.fluid.mu).entry("rho", s.fluid.rho).endDict();
+    w.beginDict("fluid");
+    if (s.fluid.melt) w.entry("viscosity", "transportModel").comment(s.fluid.melt->describe());
+    else w.entry("viscosity", "constant").entry("mu", s.fluid.mu);
+    w.entry("rho", s.fluid.rho).endDict();
     const FiberParams& f = s.fibers;
     w.beginDict("fibers").entry("model", toString(f.model)).entry("layout", toString(f.layout.shape));
     w.entry("rings", double(f.layout.rings));

@@ -3,16 +3,22 @@
 // Ref: Schiller & Naumann (1933); OpenFOAM SchillerNaumannDragForce; dem/README.md, Physics.
 #pragma once
 
+#include "TransportModel.h"
+
 #include <Eigen/Core>
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 namespace fnz::dem {
 
 struct FluidParams {
-    double mu = 0.0;  // dynamic viscosity, Pa s
+    double mu = 0.0;  // dynamic viscosity, Pa s (with `melt`: its zero-shear value, the scale of every other term)
     double rho = 0.0; // density, kg/m3
+    // fluid/viscosity transportModel: the flow case's melt, whose viscosity the drag takes at each sphere's
+    // sampled shear rate (empty: fluid/viscosity constant, mu everywhere).
+    std::optional<foam::MeltViscosity> melt;
 };
 
 struct DragSuSp {
@@ -45,6 +51,15 @@ inline DragSuSp schillerNaumannDrag(const FluidParams& fluid, double d, const Ei
 inline double rotationalDragCoefficient(const FluidParams& fluid, double d)
 {
     return std::numbers::pi * fluid.mu * d * d * d;
+}
+
+// The fluid at a point of effective shear rate gammaDot: mu from the melt's model when the scene takes the
+// viscosity from the flow case, the scene's mu otherwise.
+inline FluidParams localFluid(const FluidParams& fluid, double gammaDot)
+{
+    FluidParams local{fluid.mu, fluid.rho, std::nullopt};
+    if (fluid.melt) local.mu = fluid.melt->at(gammaDot);
+    return local;
 }
 
 } // namespace fnz::dem

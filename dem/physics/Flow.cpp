@@ -65,13 +65,15 @@ double Flow::speedScale(double radius) const
 }
 
 void sampleFlow(const Flow& flow, double t, std::span<const Eigen::Vector3d> x, std::span<Eigen::Vector3d> u,
-                std::span<Eigen::Vector3d> omegaF, std::span<int> hints, std::span<unsigned char> outside)
+                std::span<Eigen::Vector3d> omegaF, std::span<int> hints, std::span<unsigned char> outside,
+                std::span<double> shearRate)
 {
     const double factor = flow.rateFactor(t);
+    const bool rates = shearRate.size() == x.size();
     std::visit(
         [&](const auto& field) {
             if constexpr (std::is_same_v<std::decay_t<decltype(field)>, FoamFlow>) {
-                sampleFoam(*field.field, factor, x, hints, u, omegaF, outside);
+                sampleFoam(*field.field, factor, x, hints, u, omegaF, outside, shearRate);
                 return;
             } else if constexpr (std::is_same_v<std::decay_t<decltype(field)>, SimpleShear>) {
                 // The common case without a per-point gradient: u = (g z, 0, 0), omega_f = (0, g/2, 0).
@@ -80,6 +82,7 @@ void sampleFlow(const Flow& flow, double t, std::span<const Eigen::Vector3d> x, 
                 forEach(x.size(), parallelPoints, [&](std::size_t k) {
                     u[k] = Eigen::Vector3d(g * x[k].z(), 0.0, 0.0);
                     omegaF[k] = spin;
+                    if (rates) shearRate[k] = std::abs(g);
                 });
                 return;
             }
@@ -87,6 +90,7 @@ void sampleFlow(const Flow& flow, double t, std::span<const Eigen::Vector3d> x, 
                 const FlowSample s = field.at(x[k], factor);
                 u[k] = s.u;
                 omegaF[k] = fluidAngularVelocity(s.L);
+                if (rates) shearRate[k] = fnz::dem::effectiveShearRate(s.L);
             });
         },
         flow.field);

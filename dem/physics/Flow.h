@@ -59,8 +59,10 @@ struct Flow {
 // the step loop reads the flow (std::visit once per call, not per point).
 // With a foam field, `hints` (one per point, -1 initially, or empty) are the points' tet hints and
 // `outside` (one per point, or empty) flags points that left the mesh other than through the outlet.
+// `shearRate` (one per point, or empty) receives the effective shear rate sqrt(2 D:D), 1/s.
 void sampleFlow(const Flow& flow, double t, std::span<const Eigen::Vector3d> x, std::span<Eigen::Vector3d> u,
-                std::span<Eigen::Vector3d> omegaF, std::span<int> hints = {}, std::span<unsigned char> outside = {});
+                std::span<Eigen::Vector3d> omegaF, std::span<int> hints = {}, std::span<unsigned char> outside = {},
+                std::span<double> shearRate = {});
 
 FlowSample sampleFlowAt(const Flow& flow, double t, const Eigen::Vector3d& x);
 

@@ -111,7 +111,8 @@ namespace {
 
 // One block of points (one thread's share).
 void sampleBlock(const FoamField& field, double rateFactor, std::span<const Vector3d> x, std::span<int> hints,
-                 std::span<Vector3d> u, std::span<Vector3d> omegaF, std::span<unsigned char> outside)
+                 std::span<Vector3d> u, std::span<Vector3d> omegaF, std::span<unsigned char> outside,
+                 std::span<double> shearRate)
 {
     // A per-thread buffer: no allocation per step.
     thread_local std::vector<mesh::FlowSampler::Sample> out;
@@ -136,9 +137,11 @@ void sampleBlock(const FoamField& field, double rateFactor, std::span<const Vect
         if (!s.inside) {
             u[k].setZero();
             omegaF[k].setZero();
+            if (!shearRate.empty()) shearRate[k] = 0.0;
         } else {
             u[k] = rateFactor * s.u;
             omegaF[k] = rateFactor * fluidAngularVelocity(s.gradU);
+            if (!shearRate.empty()) shearRate[k] = rateFactor * effectiveShearRate(s.gradU);
         }
         if (!outside.empty()) outside[k] = away ? 1 : 0;
     }
@@ -150,15 +153,17 @@ constexpr std::size_t blockSize = 1024;
 } // namespace
 
 void sampleFoam(const FoamField& field, double rateFactor, std::span<const Vector3d> x, std::span<int> hints,
-                std::span<Vector3d> u, std::span<Vector3d> omegaF, std::span<unsigned char> outside)
+                std::span<Vector3d> u, std::span<Vector3d> omegaF, std::span<unsigned char> outside,
+                std::span<double> shearRate)
 {
     const std::size_t n = x.size(), blocks = (n + blockSize - 1) / blockSize;
-    const bool withHints = hints.size() == n, withFlags = outside.size() == n;
+    const bool withHints = hints.size() == n, withFlags = outside.size() == n, withRates = shearRate.size() == n;
     forEach(blocks, 2, [&](std::size_t b) {
         const std::size_t first = b * blockSize, count = std::min(blockSize, n - first);
         sampleBlock(field, rateFactor, x.subspan(first, count), withHints ? hints.subspan(first, count) : std::span<int>(),
                     u.subspan(first, count), omegaF.subspan(first, count),
-                    withFlags ? outside.subspan(first, count) : std::span<unsigned char>());
+                    withFlags ? outside.subspan(first, count) : std::span<unsigned char>(),
+                    withRates ? shearRate.subspan(first, count) : std::span<double>());
     });
 }
 

@@ -81,7 +81,9 @@ private:
 
 // Points below the outlet plane (fibers on their way out) see the flow just above it: the capillary flow
 // is developed there. Other points outside the mesh see the wall's velocity, zero, and are flagged.
+// `shearRate` (empty, or one per point): the effective shear rate sqrt(2 D:D) of the sampled gradient.
 void sampleFoam(const FoamField& field, double rateFactor, std::span<const Eigen::Vector3d> x, std::span<int> hints,
-                std::span<Eigen::Vector3d> u, std::span<Eigen::Vector3d> omegaF, std::span<unsigned char> outside);
+                std::span<Eigen::Vector3d> u, std::span<Eigen::Vector3d> omegaF, std::span<unsigned char> outside,
+                std::span<double> shearRate = {});
 
 } // namespace fnz::dem

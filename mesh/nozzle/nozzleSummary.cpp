@@ -10,6 +10,7 @@
 #include "InputError.h"
 #include "NozzleGeometry.h"
 #include "TextFile.h"
+#include "TransportModel.h"
 
 #include <cmath>
 #include <cstdio>
@@ -29,16 +30,6 @@ fs::path require(const std::optional<fs::path>& p, const fs::path& caseDir, cons
 {
     if (!p) throw fnz::InputError(fnz::locate(caseDir.string(), 0, "missing " + what + " (has simpleFoam run?)"));
     return *p;
-}
-
-// Viscosity used by the lubrication estimate: the Newtonian value, or the zero-shear one.
-std::pair<double, std::string> dynamicViscosity(const fnz::foam::Dictionary& transport, double rho)
-{
-    const std::string model = transport.get<std::string>("transportModel");
-    if (model == "Newtonian") return {rho * transport.getPositive("nu"), "Newtonian"};
-    if (const auto* coeffs = transport.findDict(model + "Coeffs"); coeffs && coeffs->found("nu0"))
-        return {rho * coeffs->getPositive("nu0"), model + " (estimate at zero-shear nu0)"};
-    transport.fail("transportModel", "no Newtonian nu or " + model + "Coeffs/nu0 for the lubrication estimate");
 }
 
 // Linear interpolation of column `col` of a raw sample at coordinate `x` in column `xcol`.
@@ -71,9 +62,11 @@ int main(int argc, char** argv)
         if (fnz::cli::answerHelpOrVersion(cl, args, std::cout)) return 0;
         const fs::path caseDir = args.textOr("-case", ".");
         const NozzleGeometry g = readNozzleDict(fnz::foam::Dictionary::read(caseDir / "system" / "nozzleDict"));
-        const auto transport = fnz::foam::Dictionary::read(caseDir / "constant" / "transportProperties");
-        const double rho = transport.getPositive("rho");
-        const auto [mu, viscosityNote] = dynamicViscosity(transport, rho);
+        // The lubrication estimate takes the Newtonian viscosity, or a shear-thinning melt's zero-shear one.
+        const fnz::foam::MeltViscosity melt = fnz::foam::readMeltViscosity(caseDir / "constant" / "transportProperties");
+        const double rho = melt.rho, mu = melt.mu0;
+        const std::string viscosityNote =
+            melt.model == fnz::foam::MeltViscosity::Model::newtonian ? "Newtonian" : "CrossPowerLaw (estimate at zero-shear nu0)";
 
         const double qIn = -lastRow(require(functionObjectFile(caseDir, "inletFlowRate", "surfaceFieldValue.dat"), caseDir, "inlet flow rate"))[1];
         const double qOut = lastRow(require(functionObjectFile(caseDir, "outletFlowRate", "surfaceFieldValue.dat"), caseDir, "outlet flow rate"))[1];

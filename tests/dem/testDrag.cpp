@@ -13,7 +13,7 @@ using namespace fnz::dem;
 
 TEST_CASE("Schiller-Naumann drag equals 1/2 rho Cd A |w| w with Cd = 24/Re (1 + 0.15 Re^0.687)", "[dem][drag]")
 {
-    const FluidParams water{1e-3, 1000.0};
+    const FluidParams water{1e-3, 1000.0, std::nullopt};
     const double d = 1e-4;
     for (const double speed : {1e-9, 1e-3, 1e-2, 0.1, 1.0, 5.0, 50.0}) {
         const Eigen::Vector3d slip(0.0, speed, 0.0);
@@ -60,4 +60,37 @@ TEST_CASE("the inertial schemes integrate drag exactly, at any step", "[dem][dra
             // Exact for constant forcing: round-off only (1e-12 of the terminal velocity).
             CHECK(worst < 1e-12);
         }
+}
+
+TEST_CASE("the drag of inertialess rigid fibers takes the slip of the step they moved with", "[dem][drag]")
+{
+    // A two-sphere fiber along y at z = 0 (zero fluid velocity in v_x = gammaDot z) pushed along y by F on
+    // each sphere, at a Reynolds number near 1: the terminal velocity solves F = 3 pi mu d v (1 + 0.15
+    // Re^0.687), Re = rho v d / mu. The store's velocities of inertialess rigid fibers are refreshed only for
+    // output; drag taken from them stays at the start's zero slip (Stokes), 13 % too fast here.
+    const double d = 1e-4, mu = 1e-3, rho = 1000.0, F = 1e-8;
+    auto residual = [&](double v) {
+        const double Re = rho * v * d / mu;
+        return 3.0 * std::numbers::pi * mu * d * v * (1.0 + 0.15 * std::pow(Re, 0.687)) - F;
+    };
+    double lo = 0.0, hi = F / (3.0 * std::numbers::pi * mu * d);
+    for (int i = 0; i < 200; ++i) (residual(0.5 * (lo + hi)) > 0.0 ? hi : lo) = 0.5 * (lo + hi);
+    const double terminal = 0.5 * (lo + hi), stokes = F / (3.0 * std::numbers::pi * mu * d);
+    REQUIRE(stokes / terminal > 1.1);
+    std::ostringstream s;
+    s.precision(17);
+    s << "flow { type simpleShear; shearRate 1e-3; }\nfluid { mu " << mu << "; rho " << rho << "; }\n"
+      << "fibers { model rigid; layout chain; rings 2; ringSpacing " << d << "; sphereDiameter " << d
+      << "; direction (0 1 0); }\ntime { endTime 0.03; writeInterval 0.03; deltaT 1e-3; scheme rk4; }\n";
+    Engine e(fnz::test::sceneFromText(s.str()));
+    e.externalForce()[0] = e.externalForce()[1] = Eigen::Vector3d(0.0, F, 0.0);
+    double y = 0.0, speed = 0.0;
+    for (long n = 0; n < e.plan().steps; ++n) {
+        e.step();
+        speed = (e.store().fibers.centroid[0].y() - y) / e.deltaT();
+        y = e.store().fibers.centroid[0].y();
+    }
+    INFO("speed " << speed << " m/s, terminal " << terminal << ", Stokes " << stokes);
+    // The fixed point of v_{n+1} = F / Sp(v_n) contracts by ~0.09 per step: converged to round-off in 30.
+    CHECK(speed / terminal == Approx(1.0).margin(1e-9));
 }

@@ -2,6 +2,9 @@
 // the pipe's triangulated wall (Hertz plane contact; the cylinder within the facet sag), and the isotropy
 // of random seeding in a thin slab of the mesh.
 #include "NozzleTestSupport.h"
+#include "DemTestSupport.h"
+#include "MeshCases.h"
+#include "PolyMesh.h"
 #include "ContactCandidates.h"
 #include "HertzMindlinLaw.h"
 #include "Engine.h"
@@ -13,6 +16,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 namespace {
 
@@ -152,4 +156,96 @@ time { endTime 0.01; writeInterval 0.01; deltaT auto; scheme midpoint; maxStrain
     const double tolerance = 4.0 * std::sqrt(4.0 / 45.0) / std::sqrt(static_cast<double>(count));
     for (int i = 0; i < 3; ++i) CHECK(diagonal[i] == Approx(1.0 / 3.0).margin(tolerance));
     CHECK(diagonal.sum() == Approx(1.0).margin(1e-12));
+}
+
+TEST_CASE("fluid/viscosity transportModel: the drag takes the melt's viscosity at the sampled shear rate of "
+          "power-law pipe flow", "[dem][foam][viscosity]")
+{
+    // The pipe mesh with the developed flow of a power-law fluid (index p, stress K gammaDot^p) written into
+    // it: u_z(r) = -Uc (1 - (r/R)^((p+1)/p)), gammaDot(r) = Uc (p+1)/p r^(1/p) / R^((p+1)/p) (Bird, Armstrong
+    // & Hassager, Dynamics of Polymeric Liquids, vol. 1, 1987). The melt is CrossPowerLaw with nuInf 0 and
+    // (m gammaDot)^n >> 1, which is that power-law fluid with p = 1 - n (it shear-thins: viscosity 12x
+    // lower at r = 0.9 R than at 0.3 R). The drag coefficient of each sphere, Sp = 3 pi mu d at Re = 0, is
+    // compared with the melt's viscosity at the analytic shear rate of its radius, on the pipe's mesh (6
+    // radial cells) and on one twice as fine: the difference is the sampled gradient's, and it shrinks.
+    fnz::test::TempDir tmp("demPowerLawPipe");
+    const double rho = 1200.0, nu0 = 0.8333333333, m = 10.0, n = 0.7, p = 1.0 - n;
+    const double R = pipeRadius, Uc = pipeFlowRate / (std::numbers::pi * R * R) * (3.0 * p + 1.0) / (p + 1.0);
+    auto gammaDot = [&](double r) { return Uc * (p + 1.0) / p * std::pow(r, 1.0 / p) / std::pow(R, (p + 1.0) / p); };
+    auto velocity = [&](const Vector3d& x) {
+        const double r = std::min(std::hypot(x.x(), x.y()), R);
+        return Vector3d(0.0, 0.0, -Uc * (1.0 - std::pow(r / R, (p + 1.0) / p)));
+    };
+    const double d = 8e-6;
+    const std::vector<double> radii{0.3, 0.5, 0.7, 0.9};
+    std::ostringstream placement;
+    for (std::size_t i = 0; i < radii.size(); ++i) {
+        const double angle = 2.0 * static_cast<double>(i);
+        placement << "f" << i << " { centre (" << radii[i] * R * std::cos(angle) << " " << radii[i] * R * std::sin(angle)
+                  << " 1e-3); direction (0 0 1); } ";
+    }
+    const std::string fibers = "fibers { model rigid; layout chain; rings 3; ringSpacing " + std::to_string(d) +
+                               "; sphereDiameter " + std::to_string(d) + "; placement { " + placement.str() + "} }\n";
+    const std::string rest = "time { endTime 0.001; writeInterval 0.001; deltaT 1e-4; scheme midpoint; }\n";
+    const std::string flow = "flow { type foam; time \"0.5\"; }\n";
+    // Relative error of the drag's viscosity at each placed radius, on the pipe meshed with `refine` times
+    // the cells across.
+    auto errors = [&](int refine) {
+        const fs::path dir = tmp / ("pipe" + std::to_string(refine));
+        fnz::test::convergedCase("pipe", dir);
+        if (refine > 1) {
+            const std::string dict = (dir / "system/nozzleDict").string();
+            fnz::test::runIn(dir, "foamDictionary -entry mesh/coreCells -set " + std::to_string(10 * refine) + " " + dict +
+                                      " && foamDictionary -entry mesh/radialCells -set " + std::to_string(6 * refine) +
+                                      " " + dict + " && " + (fnz::test::binDir() / "nozzleMesh").string() + " && blockMesh");
+        }
+        const fnz::mesh::PolyMesh mesh = fnz::mesh::readPolyMesh(dir);
+        std::vector<Vector3d> internal;
+        for (const Vector3d& c : mesh.cellCentres()) internal.push_back(velocity(c));
+        std::vector<fnz::test::PatchValues> patches;
+        for (const fnz::mesh::Patch& patch : mesh.patches()) {
+            fnz::test::PatchValues values{patch.name, "fixedValue", {}};
+            for (int f = patch.start; f < patch.start + patch.size; ++f) values.values.push_back(velocity(mesh.faceCentres()[f]));
+            patches.push_back(values);
+        }
+        fnz::test::writeVectorField(dir / "0.5" / "U", "U", internal, patches);
+        fnz::test::writeText(dir / "constant" / "transportProperties",
+                             "transportModel CrossPowerLaw;\nrho [1 -3 0 0 0 0 0] 1200;\nCrossPowerLawCoeffs\n{\n"
+                             "    nu0 [0 2 -1 0 0 0 0] 0.8333333333;\n    nuInf [0 2 -1 0 0 0 0] 0;\n"
+                             "    m [0 0 1 0 0 0 0] 10;\n    n [0 0 0 0 0 0 0] 0.7;\n}\n");
+        writeScene(dir, flow + "fluid { viscosity transportModel; rho 0; }\n" + fibers + rest);
+        const fnz::dem::Engine engine(fnz::dem::readScene(dir));
+        REQUIRE(engine.scene().fluid.melt);
+        CHECK(engine.scene().fluid.mu == Approx(rho * nu0).epsilon(1e-12)); // the zero-shear scale
+        const auto& s = engine.store().spheres;
+        std::vector<double> worst(radii.size(), 0.0), mu(radii.size(), 0.0);
+        for (std::size_t k = 0; k < s.size(); ++k) {
+            const double r = std::hypot(s.x[k].x(), s.x[k].y());
+            const double expected = rho * nu0 / (1.0 + std::pow(m * gammaDot(r), n));
+            const std::size_t i = static_cast<std::size_t>(s.fiber[k]);
+            mu[i] = engine.dragCoefficient()[k] / (3.0 * std::numbers::pi * d);
+            worst[i] = std::max(worst[i], std::abs(mu[i] / expected - 1.0));
+        }
+        CHECK(mu.front() / mu.back() > 10.0); // the test sees the shear thinning, not a constant
+        return worst;
+    };
+    const std::vector<double> coarse = errors(1), fine = errors(2);
+    for (std::size_t i = 0; i < radii.size(); ++i) {
+        INFO("r/R " << radii[i] << ": viscosity error " << coarse[i] << " (6 radial cells), " << fine[i] << " (12)");
+        // Measured at r/R 0.3, 0.5, 0.7, 0.9: 8.9, 4.7, 1.0, 0.19 % on 6 radial cells (gammaDot ~ r^3.3 curves
+        // over a cell; the interpolated gradient overestimates it, so mu comes out low), 2.4, 1.0, 0.16, 0.20 %
+        // on 12: second order (4x) where the curvature dominates; near the wall, where the melt is thinnest
+        // and the fibers meet it, 0.2 % on either mesh.
+        CHECK(fine[i] < 0.03);
+        if (radii[i] <= 0.7) CHECK(fine[i] < 0.6 * coarse[i]);
+        if (radii[i] >= 0.9) CHECK(coarse[i] < 0.01);
+    }
+
+    // The choice is named and checked: no fluid/mu beside it, and only with a flow case to read it from.
+    const fs::path dir = tmp / "pipe1";
+    writeScene(dir, flow + "fluid { viscosity transportModel; mu 1000; rho 0; }\n" + fibers + rest);
+    CHECK_THROWS_WITH(fnz::dem::readScene(dir), Catch::Contains("fluid/mu") && Catch::Contains("transportProperties"));
+    CHECK_THROWS_WITH(fnz::test::sceneFromText("flow { type simpleShear; shearRate 1; }\nfluid { viscosity transportModel; "
+                                               "rho 0; }\nfibers { model rigid; aspectRatio 5; direction (1 0 0); }\n" + rest),
+                      Catch::Contains("fluid/viscosity") && Catch::Contains("not foam"));
 }
