@@ -58,6 +58,14 @@ io::FiberFrame currentFrame(Engine& engine)
         fr.wallForce = std::move(c.wallForce);
         fr.sphereContactForce = engine.contactForce();
     }
+    if (const WallLoadTally& w = engine.wallLoads(); !w.empty()) {
+        fr.wallFace = w.face;
+        fr.wallImpulse = w.impulse;
+        fr.wallNormalImpulse = w.normalImpulse;
+        fr.wallTangentialImpulse = w.tangentialImpulse;
+        fr.wallWear = w.wear;
+        fr.wallContactTime = w.contactTime;
+    }
     return fr;
 }
 

@@ -99,6 +99,9 @@ public:
     const std::vector<int>& sphereNewContacts() const { return newContacts_; }
     const std::vector<double>& sphereMaxForce() const { return maxForce_; }
     const std::vector<Eigen::Vector3d>& sphereWallForce() const { return wallForce_; }
+    // Per sphere-wall candidate of the last evaluation: the load on the sphere (N) and whether it touched.
+    const std::vector<Eigen::Vector3d>& wallCandidateLoad() const { return wallLoad_; }
+    const std::vector<unsigned char>& wallCandidateTouching() const { return wallTouching_; }
     OverlapRecord largestOverlap() const { return largest_; }
     long touchingPairs() const { return touchingPairs_; }
     long wallContacts() const { return touchingWalls_; }

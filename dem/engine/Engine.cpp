@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <sstream>
 
@@ -62,6 +63,22 @@ Engine::Engine(SceneParams scene) : scene_(std::move(scene)), work_(std::make_un
             law_ = std::make_unique<HardContactLaw>(scene_.contacts, d, scene_.interactions, scene_.fluid.mu);
         else law_ = std::make_unique<HertzMindlinLaw>(scene_.contacts);
         contactLimits = law_->timeStepLimits(scene_, store_, contactScales);
+    }
+    if (foam && scene_.physics.walls) {
+        // One tally entry per wall face, in mesh face order; every triangle of a face adds to its entry.
+        const std::vector<int>& face = foam->wall().triangles().face;
+        std::vector<int> faces(face.begin(), face.end());
+        std::sort(faces.begin(), faces.end());
+        faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+        wallTally_.face.assign(faces.begin(), faces.end());
+        const std::size_t n = faces.size();
+        wallTally_.impulse.assign(n, Vector3d::Zero());
+        wallTally_.normalImpulse.assign(n, 0.0);
+        wallTally_.tangentialImpulse.assign(n, 0.0);
+        wallTally_.wear.assign(n, 0.0);
+        wallTally_.contactTime.assign(n, 0.0);
+        for (int f : face)
+            wallTriangleEntry_.push_back(static_cast<int>(std::lower_bound(faces.begin(), faces.end(), f) - faces.begin()));
     }
     plan_ = planTimeStep(scene_, store_, contactLimits, contactScales);
     cacheDragStep();
@@ -153,6 +170,7 @@ void Engine::step()
     sampleFlowAndDrag(time_);
     accumulateLoads();
     integrate();
+    if (!wallTally_.empty()) tallyWallLoads();
     trackAffineMotion();
     time_ = static_cast<double>(step_ + 1) * plan_.deltaT; // no drift from summing dt
     // Bond breakage (broken bonds never re-form; truss springs are checked as their loads are evaluated).
@@ -270,6 +288,48 @@ void Engine::recordContactStatistics()
     contactStats_.largestOverlap = std::max(contactStats_.largestOverlap, law_->largestOverlap().overlap);
     contactStats_.touchingPairs = law_->touchingPairs();
     contactStats_.wallContacts = law_->wallContacts();
+}
+
+void Engine::tallyWallLoads()
+{
+    // Every touching mesh-wall candidate of the step's (last) evaluation: the wall receives -F; its normal
+    // part presses into the wall, and the contact point (the sphere's surface point towards the wall) slides
+    // along it with the tangential part of its velocity over the step: the sphere's motion over the step
+    // (rigid inertialess fibers: its mean, stepV_; the spin likewise). The wall is at rest. Serial: a few
+    // touching contacts per wall face, in candidate order, so the sums do not depend on the thread count.
+    const std::vector<Vector3d>& load = law_->wallCandidateLoad();
+    const std::vector<unsigned char>& touching = law_->wallCandidateTouching();
+    const std::vector<int>& sphere = candidates_->wallSphere();
+    const mesh::WallSurface& wall = scene_.flow.foam()->wall();
+    const SphereArrays& s = store_.spheres;
+    const bool meanMotion = scene_.fibers.model == FiberModel::rigid && !scene_.fibers.inertia;
+    const std::vector<Vector3d>& velocity = stepVelocities();
+    const std::vector<Vector3d>& spin = meanMotion ? stepOmega_ : s.omega;
+    const double dt = plan_.deltaT;
+    std::size_t counted = std::numeric_limits<std::size_t>::max(), countedEntry = 0; // contact time once per sphere and face
+    for (std::size_t c = 0; c < touching.size(); ++c) {
+        if (!touching[c] || !candidates_->isMeshWall(c)) continue;
+        const auto k = static_cast<std::size_t>(sphere[c]);
+        double distance = 0.0;
+        const Vector3d n = candidates_->wallPlane(c, s.x[k], walls_, distance).normal; // into the fluid
+        const Vector3d point = s.x[k] - s.radius[k] * n;
+        const mesh::WallSurface::Hit hit = wall.closest(point);
+        if (hit.triangle < 0) continue;
+        const auto e = static_cast<std::size_t>(wallTriangleEntry_[static_cast<std::size_t>(hit.triangle)]);
+        const Vector3d v = velocity[k] + spin[k].cross(point - s.x[k]);
+        const Vector3d onWall = -load[c];
+        const double normal = std::max(-onWall.dot(n), 0.0);
+        const Vector3d slip = v - v.dot(n) * n;
+        wallTally_.impulse[e] += dt * onWall;
+        wallTally_.normalImpulse[e] += dt * normal;
+        wallTally_.tangentialImpulse[e] += dt * (onWall - onWall.dot(n) * n).norm();
+        wallTally_.wear[e] += dt * normal * slip.norm();
+        if (normal > 0.0 && (k != counted || e != countedEntry)) {
+            wallTally_.contactTime[e] += dt;
+            counted = k;
+            countedEntry = e;
+        }
+    }
 }
 
 void Engine::integrate()

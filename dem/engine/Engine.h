@@ -64,6 +64,19 @@ struct FiberContactFields {
     std::vector<double> wallForce;         // N, |sum of the wall contact forces|
 };
 
+// Fiber-wall loads on the nozzle's mesh wall (flow foam with physics/walls), summed over the run per wall
+// face: what fiberPost averages over a time window into the wall patch's fiberWallLoad and fiberWallWear.
+// Each touching sphere-wall contact adds its load times the step to the face under its contact point.
+struct WallLoadTally {
+    std::vector<long> face;                  // mesh face of each entry (the wall patches' faces, in mesh order)
+    std::vector<Eigen::Vector3d> impulse;    // N s: integral of the force the fibers exert on the face
+    std::vector<double> normalImpulse;       // N s: integral of its normal part (pressing into the wall)
+    std::vector<double> tangentialImpulse;   // N s: integral of the magnitude of its tangential part
+    std::vector<double> wear;                // J: integral of F_n |v_slip| dt, Archard's wear volume x H / k
+    std::vector<double> contactTime;         // s: integral of the number of spheres pressing on the face
+    bool empty() const { return face.empty(); }
+};
+
 class Engine {
 public:
     explicit Engine(SceneParams scene);
@@ -89,6 +102,8 @@ public:
     // step (zero otherwise).
     const std::vector<unsigned char>& outsideSpheres() const { return outside_; }
     FiberContactFields fiberContactFields() const;
+    // The run's fiber-wall loads per mesh-wall face (empty without a mesh wall).
+    const WallLoadTally& wallLoads() const { return wallTally_; }
     // The contact law of the scene (nullptr without contacts and walls) and its candidates.
     const ContactLaw* contactLaw() const { return law_.get(); }
     const ContactCandidates* contactCandidates() const { return candidates_.get(); }
@@ -148,6 +163,9 @@ private:
     ContactInputs contactInputs() const;
     // Per-fiber contact events and largest forces, and the run's contact statistics, after an evaluation.
     void recordContactStatistics();
+    // After the step: adds the last evaluation's mesh-wall loads over dt, sliding with the step's motion, to
+    // wallTally_.
+    void tallyWallLoads();
     // Inertialess rigid fibers: mobility (inverse drag resistance about the centroid) and free velocity
     // under drag and external loads, at the start of the step (for constraint contact laws).
     void fiberMobility();
@@ -228,6 +246,8 @@ private:
     std::unique_ptr<ContactCandidates> candidates_;
     std::unique_ptr<ContactLaw> law_;
     std::vector<PlaneWall> walls_;
+    WallLoadTally wallTally_;
+    std::vector<int> wallTriangleEntry_; // per mesh-wall triangle: its face's entry in wallTally_
     std::vector<Eigen::Vector3d> contactF_, contactT_, stepV_, stepOmega_, loadF_, loadT_;
     std::vector<double> contactMass_;
     // Per fiber, for constraint laws: mobility and velocity (free on input to the law).

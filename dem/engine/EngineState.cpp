@@ -59,6 +59,16 @@ void NozzleBoundary::loadState(const StateReader& in)
 // ---------------------------------------------------------------------------------------------
 // Engine
 
+namespace {
+
+void sameLengthOrFail(const StateReader& in, std::initializer_list<std::size_t> sizes, std::size_t n, const std::string& what)
+{
+    for (std::size_t size : sizes)
+        if (size != n) in.fail(what + " arrays of different lengths");
+}
+
+} // namespace
+
 template <class Self, class IO> void Engine::stateFields(Self& self, const IO& io)
 {
     SphereArrays::fields(self.store_.spheres, [&](const char* name, auto& v) { io(std::string("sphere/") + name, v); });
@@ -79,6 +89,12 @@ template <class Self, class IO> void Engine::stateFields(Self& self, const IO& i
     io("stats/wideRebuilds", self.contactStats_.wideRebuilds);
     io("stats/substeppedSteps", self.contactStats_.substeppedSteps);
     io("stats/largestParts", self.contactStats_.largestParts);
+    io("wall/face", self.wallTally_.face);
+    io("wall/impulse", self.wallTally_.impulse);
+    io("wall/normalImpulse", self.wallTally_.normalImpulse);
+    io("wall/tangentialImpulse", self.wallTally_.tangentialImpulse);
+    io("wall/wear", self.wallTally_.wear);
+    io("wall/contactTime", self.wallTally_.contactTime);
     sphereFields(self, [&](const char* name, auto& v, const auto&) { io(name, v); });
 }
 
@@ -125,7 +141,12 @@ void Engine::loadState(const StateReader& in)
                 foam::formatNumber(plan_.deltaT) + " s");
     if (in.has("contacts/model") != static_cast<bool>(law_))
         in.fail("the checkpoint and the scene disagree on physics/contacts and physics/walls");
+    const std::vector<long> wallFaces = wallTally_.face;
     stateFields(*this, StateLoader(in, "engine/"));
+    const WallLoadTally& tally = wallTally_;
+    if (tally.face != wallFaces) in.fail("the checkpoint's wall load tally is for other wall faces than this scene's mesh wall");
+    sameLengthOrFail(in, {tally.impulse.size(), tally.normalImpulse.size(), tally.tangentialImpulse.size(), tally.wear.size(), tally.contactTime.size()},
+                     tally.face.size(), "wall load tally");
     // The checksum catches damage; these catch a checkpoint whose arrays do not fit together.
     const SphereArrays& sp = store_.spheres;
     const FiberArrays& f = store_.fibers;

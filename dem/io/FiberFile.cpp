@@ -116,6 +116,16 @@ void publishFrameFile(const fs::path& path, const FiberFrame& fr, std::size_t in
             h5::writeDoubles(fiber.id(), "wallForce", fr.wallForce.data(), nf, 1);
         }
     }
+    if (!fr.wallFace.empty()) {
+        const std::size_t nw = fr.wallFace.size();
+        h5::Handle wall = h5::createGroup(root, "wall");
+        h5::writeLongs(wall.id(), "face", fr.wallFace.data(), nw, 1);
+        write3(wall.id(), "impulse", fr.wallImpulse);
+        h5::writeDoubles(wall.id(), "normalImpulse", fr.wallNormalImpulse.data(), nw, 1);
+        h5::writeDoubles(wall.id(), "tangentialImpulse", fr.wallTangentialImpulse.data(), nw, 1);
+        h5::writeDoubles(wall.id(), "wear", fr.wallWear.data(), nw, 1);
+        h5::writeDoubles(wall.id(), "contactTime", fr.wallContactTime.data(), nw, 1);
+    }
     {
         h5::Handle bond = h5::createGroup(root, "bond");
         h5::writeLongs(bond.id(), "spheres", fr.bondSpheres.empty() ? nullptr : fr.bondSpheres[0].data(), fr.bondSpheres.size(), 2);
@@ -441,6 +451,19 @@ FiberFrame FiberFileReader::readFrame(std::size_t index, bool withSpheres) const
         fr.maxContactForce = h5::readDoubles(fiber.id(), "maxContactForce", 1);
         fr.contactForce = h5::readDoubles(fiber.id(), "contactForce", 1);
         fr.wallForce = h5::readDoubles(fiber.id(), "wallForce", 1);
+    }
+    if (h5::exists(group.id(), "wall")) {
+        const h5::Handle wall = h5::openGroup(group.id(), "wall");
+        fr.wallFace = h5::readLongs(wall.id(), "face", 1);
+        fr.wallImpulse = unflatten(h5::readDoubles(wall.id(), "impulse", 3));
+        fr.wallNormalImpulse = h5::readDoubles(wall.id(), "normalImpulse", 1);
+        fr.wallTangentialImpulse = h5::readDoubles(wall.id(), "tangentialImpulse", 1);
+        fr.wallWear = h5::readDoubles(wall.id(), "wear", 1);
+        fr.wallContactTime = h5::readDoubles(wall.id(), "contactTime", 1);
+        const std::size_t nw = fr.wallFace.size();
+        if (fr.wallImpulse.size() != nw || fr.wallNormalImpulse.size() != nw || fr.wallTangentialImpulse.size() != nw ||
+            fr.wallWear.size() != nw || fr.wallContactTime.size() != nw)
+            throw std::runtime_error("group wall: arrays of different lengths");
     }
     if (!withSpheres) return fr;
     const h5::Handle sphere = h5::openGroup(group.id(), "sphere");

@@ -56,6 +56,15 @@ struct FiberFrame {
     std::vector<double> wallForce;
     // With the spheres: contact force on each sphere, pairs and walls (N).
     std::vector<Eigen::Vector3d> sphereContactForce;
+
+    // Fiber-wall loads on the flow mesh's wall (flow foam with walls; empty otherwise), summed from the start
+    // of the run to this frame, per wall face (group "wall"): the mesh face index, the impulse the fibers
+    // exerted on it (N s), its normal and tangential parts (N s), the wear integral of normal force times
+    // sliding speed (J) and the contact time (s, summed over touching spheres). Differences between two
+    // frames over their time difference are the window's mean loads.
+    std::vector<long> wallFace;
+    std::vector<Eigen::Vector3d> wallImpulse;
+    std::vector<double> wallNormalImpulse, wallTangentialImpulse, wallWear, wallContactTime;
 };
 
 // Writes <case>/dem/fibers.h5 (the index) and one HDF5 file per frame, <case>/dem/frames/000000.h5, ...,

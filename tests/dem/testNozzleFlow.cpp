@@ -15,6 +15,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <numeric>
 #include <numbers>
 #include <sstream>
 
@@ -248,4 +249,69 @@ TEST_CASE("fluid/viscosity transportModel: the drag takes the melt's viscosity a
     CHECK_THROWS_WITH(fnz::test::sceneFromText("flow { type simpleShear; shearRate 1; }\nfluid { viscosity transportModel; "
                                                "rho 0; }\nfibers { model rigid; aspectRatio 5; direction (1 0 0); }\n" + rest),
                       Catch::Contains("fluid/viscosity") && Catch::Contains("not foam"));
+}
+
+TEST_CASE("fiber-wall loads per wall face: a fiber pressed on the pipe wall and carried along it by the flow",
+          "[dem][foam][walls]")
+{
+    // A two-sphere fiber along z lies on a facet of the pipe wall, each sphere pushed into it by F along the
+    // facet's normal. Inertialess and frictionless, nothing else pushes radially (the flow is axial), so the
+    // wall carries 2 F at every step, no tangential load, and the fiber slides with the flow: over a window
+    // the faces' normal impulse is 2 F t and their wear integral (F_n times sliding speed) 2 F times the
+    // fiber's axial travel. F L is 10x the shear's torque on the fiber (mu gammaDot L^3 at the wall), which
+    // would tilt it off the wall. Both contact laws: hard (the solved fiber velocity slides) and Hertz-Mindlin
+    // (the spheres' velocities).
+    fnz::test::TempDir tmp("demWallLoads");
+    const fs::path dir = pipeCase(tmp);
+    const fnz::dem::FoamField field(fnz::dem::FoamFlowSettings{dir});
+    const fnz::mesh::WallTriangles& wt = field.wall().triangles();
+    std::size_t pick = 0;
+    auto centre = [&](std::size_t t) {
+        return Vector3d((wt.points[wt.triangles[t][0]] + wt.points[wt.triangles[t][1]] + wt.points[wt.triangles[t][2]]) / 3.0);
+    };
+    for (std::size_t t = 0; t < wt.triangles.size(); ++t)
+        if (std::abs(centre(t).z() - 1.2e-3) < std::abs(centre(pick).z() - 1.2e-3)) pick = t;
+    const auto& tri = wt.triangles[pick];
+    const Vector3d outward =
+        (wt.points[tri[1]] - wt.points[tri[0]]).cross(wt.points[tri[2]] - wt.points[tri[0]]).normalized();
+    const double d = 8e-6, a = 0.5 * d, F = 1e-3;
+    const Vector3d start = centre(pick) - outward * (a * 1.01);
+    for (const std::string law : {"hard", "hertzMindlin"}) {
+        std::ostringstream s;
+        s.precision(17);
+        s << "flow { type foam; }\nfluid { mu 1000; rho 0; }\n"
+          << "fibers { model rigid; layout chain; rings 2; ringSpacing " << d << "; sphereDiameter " << d << "; centre ("
+          << start.x() << " " << start.y() << " " << start.z() << "); direction (0 0 1); }\n"
+          << "time { endTime 0.02; writeInterval 0.02; deltaT auto; scheme midpoint; maxStrainPerStep 0.01; }\n"
+          << "physics { contacts off; walls on; }\ncontacts { model " << law << "; friction 0; "
+          << (law == "hard" ? "" : "youngsModulus 1e11; ") << "}\n";
+        writeScene(dir, s.str());
+        fnz::dem::Engine engine(fnz::dem::readScene(dir));
+        for (auto& f : engine.externalForce()) f = F * outward;
+        const long settle = engine.plan().steps / 4;
+        auto sum = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); };
+        double normal0 = 0.0, tangential0 = 0.0, wear0 = 0.0, time0 = 0.0, z0 = 0.0, t0 = 0.0;
+        while (engine.stepIndex() < engine.plan().steps) {
+            if (engine.stepIndex() == settle) {
+                const fnz::dem::WallLoadTally& w = engine.wallLoads();
+                normal0 = sum(w.normalImpulse), tangential0 = sum(w.tangentialImpulse), wear0 = sum(w.wear);
+                time0 = sum(w.contactTime), z0 = engine.store().fibers.centroid[0].z(), t0 = engine.time();
+            }
+            engine.step();
+        }
+        const fnz::dem::WallLoadTally& w = engine.wallLoads();
+        REQUIRE(w.face.size() == static_cast<std::size_t>(field.mesh().patches()[static_cast<std::size_t>(
+                                     field.mesh().findPatch("wall") >= 0 ? field.mesh().findPatch("wall") : 0)].size));
+        const double window = engine.time() - t0, travel = std::abs(engine.store().fibers.centroid[0].z() - z0);
+        INFO(law << ": window " << window << " s, travel " << travel << " m, normal impulse " << sum(w.normalImpulse) - normal0
+                 << " N s, wear " << sum(w.wear) - wear0 << " J");
+        REQUIRE(travel > 2.0 * d); // the fiber did slide along the wall
+        CHECK((sum(w.normalImpulse) - normal0) / (2.0 * F * window) == Approx(1.0).margin(1e-3));
+        CHECK((sum(w.tangentialImpulse) - tangential0) < 1e-9 * (sum(w.normalImpulse) - normal0));
+        CHECK((sum(w.contactTime) - time0) / (2.0 * window) == Approx(1.0).margin(1e-9)); // both spheres touching
+        CHECK((sum(w.wear) - wear0) / (2.0 * F * travel) == Approx(1.0).margin(0.01));
+        Vector3d total = Vector3d::Zero();
+        for (const Vector3d& impulse : w.impulse) total += impulse;
+        CHECK(total.dot(outward) / sum(w.normalImpulse) == Approx(1.0).margin(1e-3)); // pressed along the facet normal
+    }
 }
