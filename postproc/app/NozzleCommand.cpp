@@ -1,6 +1,8 @@
 #include "NozzleCommand.h"
 
+#include "AlignmentContacts.h"
 #include "CellOrientation.h"
+#include "Dictionary.h"
 #include "ExitRecords.h"
 #include "FiberFile.h"
 #include "FiberMeasures.h"
@@ -16,6 +18,7 @@
 #include "TextFile.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <ostream>
@@ -31,6 +34,8 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr int outletRadialBins = 8; // equal bins in r / R_outlet for the outlet profile table
+// (i, j) of A11, A12, A13, A22, A23: the components whose errors follow AzzStdError in regionsSteady.csv.
+constexpr std::array<std::pair<int, int>, 5> otherComponents{{{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}}};
 
 struct OutletEstimate {
     std::string source; // "exits", "frames" or "" (none)
@@ -85,12 +90,13 @@ void writeRegionTables(const fs::path& dir, const std::vector<NozzleRegion>& reg
     std::ostringstream m;
     m.precision(10);
     m << "region,kind,zLo,zHi,xiLo,xiHi,volume,frames,meanFibers,volumeFraction,volumeFractionStdError,samples,"
-         "A11,A12,A13,A22,A23,A33,AzzStdError\n";
+         "A11,A12,A13,A22,A23,A33,AzzStdError,A11StdError,A12StdError,A13StdError,A22StdError,A23StdError\n";
     steadyFraction.assign(regions.size(), nan);
     for (std::size_t k = 0; k < regions.size(); ++k) {
         const NozzleRegion& r = regions[k];
         const double v = regionVolume(r, g);
-        std::vector<double> phi, azz;
+        std::vector<double> phi;
+        std::vector<Matrix3d> a; // per-frame A of the frames with fibers
         Matrix3d sum = Matrix3d::Zero();
         std::size_t n = 0;
         for (const FrameStats& fs : stats) {
@@ -99,9 +105,17 @@ void writeRegionTables(const fs::path& dir, const std::vector<NozzleRegion>& reg
             phi.push_back(s.fiberVolume / v);
             sum += s.sumPP;
             n += s.fibers;
-            if (s.fibers) azz.push_back(s.sumPP(2, 2) / static_cast<double>(s.fibers));
+            if (s.fibers) a.push_back(s.sumPP / static_cast<double>(s.fibers));
         }
-        const BatchMeans bp = batchMeans(phi, batches), ba = batchMeans(azz, batches);
+        const BatchMeans bp = batchMeans(phi, batches);
+        // Batch means over the per-frame components: A33 (AzzStdError, the first column), then the
+        // other five components in the order of the A columns (trace 1 leaves five independent ones;
+        // every component's error is given).
+        const auto componentError = [&](int i, int j) {
+            std::vector<double> x(a.size());
+            for (std::size_t f = 0; f < a.size(); ++f) x[f] = a[f](i, j);
+            return batchMeans(x, batches).standardError;
+        };
         double meanFibers = 0.0;
         for (const FrameStats& fs : stats)
             if (fs.time >= steadyStart) meanFibers += static_cast<double>(fs.regions[k].fibers);
@@ -110,7 +124,9 @@ void writeRegionTables(const fs::path& dir, const std::vector<NozzleRegion>& reg
         m << r.name << ',' << r.kind << ',' << r.zLo << ',' << r.zHi << ',' << r.xiLo << ',' << r.xiHi << ',' << v << ','
           << phi.size() << ',' << meanFibers << ',' << bp.mean << ',' << bp.standardError << ',' << n;
         tensorColumns(m, n ? Matrix3d(sum / static_cast<double>(n)) : Matrix3d::Constant(nan));
-        m << ',' << ba.standardError << '\n';
+        m << ',' << componentError(2, 2);
+        for (const auto& [i, j] : otherComponents) m << ',' << componentError(i, j);
+        m << '\n';
     }
     foam::writeFileAtomic(dir / "regionsSteady.csv", m.str());
 }
@@ -233,6 +249,94 @@ std::size_t writeMeshFields(const FoamFlow& flow, const io::FiberFileReader& rea
     return bins.samples();
 }
 
+// ---- per-fiber alignment against contacts (the paper's Fig. 14) -----------------------------
+
+// The frame's per-fiber contact fields as samples; empty if the frame carries none. `where` names
+// the frame file for errors.
+std::vector<ContactSample> contactSamples(const io::FiberFrame& fr, const std::string& where)
+{
+    const std::size_t n = fr.fiberId.size();
+    if (fr.contacts.empty() && fr.maxContactForce.empty() && fr.contactForce.empty() && fr.wallForce.empty()) return {};
+    if (fr.contacts.size() != n || fr.maxContactForce.size() != n || fr.contactForce.size() != n ||
+        fr.wallForce.size() != n)
+        throw InputError(where + ": fiber/contacts, maxContactForce, contactForce and wallForce need one entry per fiber (" +
+                         std::to_string(n) + "); got " + std::to_string(fr.contacts.size()) + ", " +
+                         std::to_string(fr.maxContactForce.size()) + ", " + std::to_string(fr.contactForce.size()) +
+                         ", " + std::to_string(fr.wallForce.size()));
+    std::vector<ContactSample> out(n);
+    for (std::size_t f = 0; f < n; ++f) {
+        out[f] = {fr.fiberId[f], fr.centroid[f], fr.orientation[f], fr.contacts[f], fr.contactForce[f],
+                  fr.maxContactForce[f], fr.wallForce[f]};
+        const ContactSample& c = out[f];
+        if (c.contacts < 0 || !(c.contactForce >= 0.0 && c.maxContactForce >= 0.0 && c.wallForce >= 0.0) ||
+            !std::isfinite(c.contactForce + c.maxContactForce + c.wallForce))
+            throw InputError(where + ": fiber " + std::to_string(c.fiber) +
+                             ": expected contacts >= 0 and finite forces >= 0 (N), got contacts " +
+                             std::to_string(c.contacts) + ", contactForce " + foam::formatNumber(c.contactForce) +
+                             ", maxContactForce " + foam::formatNumber(c.maxContactForce) + ", wallForce " +
+                             foam::formatNumber(c.wallForce));
+    }
+    return out;
+}
+
+// alignmentContacts.csv and .png over the steady frames, in two passes over the frames (force
+// ranges, then the bins); when the frames carry no contacts, a notice (and earlier tables removed).
+// Prints the deviation by contact count in `section`.
+void writeAlignmentContacts(const fs::path& dir, const fs::path& h5, const io::FiberFileReader& reader,
+                            const std::vector<NozzleRegion>& regions, const nozzle::NozzleGeometry& g,
+                            double steadyStart, const AlignmentContactSettings& settings, const std::string& section,
+                            std::ostream& out, std::ostream& log)
+{
+    std::vector<NozzleRegion> sections;
+    for (const NozzleRegion& r : regions)
+        if (r.kind == "section") sections.push_back(r);
+    const auto where = [&](std::size_t f) {
+        return (reader.version() >= 2 ? h5.parent_path() / io::frameFileName(f) : h5).string() + ": frame " +
+               std::to_string(f);
+    };
+    std::vector<std::size_t> steady;
+    ForceRanges ranges;
+    std::size_t withContacts = 0, withFibers = 0;
+    for (std::size_t f = 0; f < reader.frameCount(); ++f) {
+        const io::FiberFrame fr = reader.frame(f);
+        if (fr.time < steadyStart) continue;
+        steady.push_back(f);
+        const std::vector<ContactSample> c = contactSamples(fr, where(f));
+        withFibers += !fr.fiberId.empty();
+        withContacts += !c.empty();
+        ranges.add(c);
+    }
+    if (withContacts == 0) {
+        fs::remove(dir / "alignmentContacts.csv");
+        fs::remove(dir / "alignmentContacts.png");
+        out << "fiberPost: alignmentContacts skipped: the frames of " << h5.string()
+            << " carry no per-fiber contacts (a scene without physics/contacts or walls)\n";
+        return;
+    }
+    if (withContacts != withFibers)
+        throw InputError(h5.string() + ": " + std::to_string(withFibers - withContacts) + " of " +
+                         std::to_string(withFibers) + " steady frames with fibers carry no fiber/contacts while the others do");
+    AlignmentContactBins bins(sections, g, ranges, steady.size(), settings);
+    for (std::size_t f : steady) bins.add(contactSamples(reader.frame(f), where(f)));
+    const std::vector<AlignmentBin> rows = bins.result();
+    foam::writeFileAtomic(dir / "alignmentContacts.csv", alignmentContactsTable(rows));
+    runPlot("plotAlignmentContacts.py", {(dir / "alignmentContacts.csv").string(), (dir / "alignmentContacts.png").string()},
+            log);
+
+    const auto old = out.precision(4);
+    out << "fiberPost: deviation from alignment 1 - p_z^2 in the " << section << " by contact count (" << steady.size()
+        << " steady frames; mean +- the larger SE (samples)):";
+    const char* sep = " ";
+    for (const AlignmentBin& b : rows)
+        if (b.region == section && b.variable == "contacts" && b.samples > 0) {
+            out << sep << b.lo << (std::isinf(b.hi) ? "+" : "") << ": " << b.meanDeviation << " +- "
+                << std::fmax(b.deviationStdError, b.fiberStdError) << " (" << b.samples << ")";
+            sep = ", ";
+        }
+    out << "\n";
+    out.precision(old);
+}
+
 std::string describeOutlet(const OutletEstimate& e)
 {
     std::ostringstream o;
@@ -283,6 +387,11 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
     writeRegionTables(dir, regions, g, stats, steadyStart, s.batches, steadyFraction);
     writeHistograms(dir, regions, stats, steadyStart, s.histogramBins);
 
+    // Per-fiber alignment against contacts and forces over the steady window (printed below).
+    const std::string section = g.coneLength() > 0.0 ? "cone" : "nozzle";
+    std::ostringstream alignment;
+    writeAlignmentContacts(dir, h5, reader, regions, g, steadyStart, s.alignment, section, alignment, log);
+
     // 4. The streamline Folgar-Tucker model on the same flow; 5. the binned orientation field.
     const FoamFlow flow(caseDir, s.flowTime, s.schemes);
     const StreamlineModelResult ft = runStreamlineAnalysis(flow, s, dir, out);
@@ -290,7 +399,6 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
     if (s.meshFields) samples = writeMeshFields(flow, reader, steadyStart, fieldFrames, outside);
 
     // 6. Summary table, plots, printed summary.
-    const std::string section = g.coneLength() > 0.0 ? "cone" : "nozzle";
     const std::vector<double>& bins = s.regions.radialBins;
     const std::string centreName = radialBinName(section, bins[0], bins[1]);
     const std::string edgeName = radialBinName(section, bins[bins.size() - 2], bins.back());
@@ -330,6 +438,7 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
         << "fiberPost: volume fraction in the " << section << ": centre (" << centreName.substr(section.size() + 1)
         << ") " << phiCentre << ", edge (" << edgeName.substr(section.size() + 1) << ") " << phiEdge << ", whole "
         << phiSection << "\n";
+    out << alignment.str();
     if (s.meshFields)
         out << "fiberPost: wrote fiberA, fiberAzz, fiberCount (" << samples << " centroid samples over " << fieldFrames
             << " frames, " << outside << " outside the mesh) into " << (flow.caseDir() / flow.timeName()).string()

@@ -73,6 +73,18 @@ void readSteadyDict(const Dictionary& d, NozzleSettings& s)
     if (d.found("batches")) s.batches = static_cast<std::size_t>(d.getInRange("batches", 2, 10000, "(batches)"));
 }
 
+void readAlignmentDict(const Dictionary& d, NozzleSettings& s)
+{
+    d.requireOnly({"maxCount", "forceBins"});
+    const auto integer = [&](const char* key) {
+        const double x = d.getInRange(key, 1, 1000, "(an integer)");
+        if (x != std::floor(x)) d.fail(key, "expected an integer from 1 to 1000");
+        return static_cast<int>(x);
+    };
+    if (d.found("maxCount")) s.alignment.maxCount = integer("maxCount");
+    if (d.found("forceBins")) s.alignment.forceBins = integer("forceBins");
+}
+
 } // namespace
 
 bool sceneUsesFoamFlow(const fs::path& caseDir)
@@ -107,7 +119,7 @@ NozzleInputs readNozzleInputs(const fs::path& caseDir)
     if (!fs::exists(in.dictFile)) return in;
     const Dictionary d = Dictionary::read(in.dictFile);
     d.requireOnly({"aspectRatio", "volumeFraction", "Ci", "closure", "flowTime", "streamlineFT", "regions",
-                   "steadyState", "meshFields", "fiberVolume"});
+                   "steadyState", "meshFields", "fiberVolume", "alignmentContacts"});
     if (d.found("aspectRatio")) in.aspectRatio = d.getPositive("aspectRatio");
     if (d.found("volumeFraction")) s.volumeFraction = d.getInRange("volumeFraction", 0.0, 1.0, "(fraction)");
     if (d.found("Ci")) in.ci = d.getNonNegative("Ci");
@@ -118,6 +130,8 @@ NozzleInputs readNozzleInputs(const fs::path& caseDir)
     if (d.found("streamlineFT")) readStreamlineDict(d.subDict("streamlineFT"), s);
     if (d.found("regions")) readRegionsDict(d.subDict("regions"), s);
     if (d.found("steadyState")) readSteadyDict(d.subDict("steadyState"), s);
+    if (d.found("alignmentContacts")) readAlignmentDict(d.subDict("alignmentContacts"), s);
+    s.alignment.batches = s.batches;
     return in;
 }
 

@@ -2,6 +2,7 @@
 // system/nozzleDict (geometry), the optional system/fiberPostDict, the scene and the command line.
 #pragma once
 
+#include "AlignmentContacts.h"
 #include "NozzleGeometry.h"
 #include "NozzleRegions.h"
 #include "StreamlineModel.h"
@@ -32,6 +33,7 @@ struct NozzleSettings {
     std::size_t batches = 20;
     bool meshFields = true;
     std::optional<double> fiberVolume; // m3; none: each fiber's envelope from its spheres
+    AlignmentContactSettings alignment; // batches: steadyState/batches
 };
 
 // Reads <case>/system/nozzleDict (required), <case>/system/fiberPostDict and

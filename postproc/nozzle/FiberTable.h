@@ -17,11 +17,11 @@ struct FiberColumn {
 };
 
 // Per-fiber contact fields of the frame type, when it has them (members detected at compile
-// time, so the columns appear as soon as the DEM adds these names to io::FiberFrame):
-//   contacts         contact events over the fiber's life (as exits.csv)
-//   maxContactForce  largest contact force over its life, N
-//   contactForce     current total contact force magnitude, N
-//   wallForce        current wall contact force magnitude, N
+// time), at the frame's state (dem/io/FiberFile.h):
+//   contacts         touching sphere pairs with other fibers
+//   maxContactForce  largest of those pair forces, N
+//   contactForce     magnitude of the summed fiber-fiber contact force, N
+//   wallForce        magnitude of the summed wall force, N
 // A member that is present but not filled (not one entry per fiber) gives no column.
 template <class Frame> std::vector<FiberColumn> optionalFiberColumns(const Frame& frame)
 {

@@ -1,6 +1,6 @@
 set(postproc_tests testClosure.cpp testFolgarTucker.cpp testOrientationTensor.cpp testCiFit.cpp testFiberPostCli.cpp
   testStreamlineFT.cpp testNozzleStreamlines.cpp ConvergedCases.cpp testNozzleRegions.cpp testSteadyState.cpp
-  testExitRecords.cpp testMeshFields.cpp testReferences.cpp)
+  testExitRecords.cpp testMeshFields.cpp testReferences.cpp testAlignmentContacts.cpp)
 set(postproc_libs fnz_postproc fnz_nozzlepost)
 # The case commands need the DEM module's fiber file reader/writer.
 if(TARGET fnz_fiberio)
