@@ -135,6 +135,24 @@ std::string runSummaryText(const Engine& engine, const RunSummary& sum, const Ru
           << double(sum.stats.newtonIterations) / double(std::max(1L, sum.steps * long(engine.store().fibers.size())))
           << ", Jacobians " << sum.stats.jacobianBuilds << ", fiber steps redone in sub-steps " << sum.stats.substeppedFibers;
     s << "; broken bonds " << sum.stats.brokenBonds << "\n";
+    const PhaseTimes& ph = engine.phaseTimes();
+    if (ph.total() > 0.0) {
+        const double spheres = static_cast<double>(engine.store().spheres.size());
+        auto share = [&](const char* name, double t) {
+            s << " " << name << " " << std::setprecision(3) << t << " s (" << std::setprecision(2) << 100.0 * t / ph.total() << " %)";
+        };
+        s << "fiberDEM: profile of the steps (" << std::setprecision(4) << ph.total() << " s):";
+        share("neighbours", ph.neighbors);
+        share("flow+drag", ph.flow);
+        share("contact loads", ph.loads);
+        share("motion", ph.motion);
+        share("bookkeeping", ph.bookkeeping);
+        const long steps = sum.steps - sum.firstStep;
+        if (steps > 0 && spheres > 0.0)
+            s << "; " << std::setprecision(3) << 1e9 * ph.total() / (static_cast<double>(steps) * spheres)
+              << " ns per sphere-step (" << engine.store().spheres.size() << " spheres at the end)";
+        s << std::setprecision(6) << "\n";
+    }
     if (boundary) {
         const FiberBalance& b = boundary->balance();
         s << "fiberDEM: fibers: inserted " << b.inserted << " = inside " << b.inside << " + exited " << b.exited << " + lost "

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -165,11 +166,22 @@ void Engine::fail(int fiber, const std::string& term, const std::string& what) c
 
 void Engine::step()
 {
+    using Clock = std::chrono::steady_clock;
+    Clock::time_point mark = Clock::now();
+    auto lap = [&](double& phase) {
+        const Clock::time_point now = Clock::now();
+        phase += std::chrono::duration<double>(now - mark).count();
+        mark = now;
+    };
     updateNeighbors();
+    lap(phases_.neighbors);
     if (!explicitElastic()) xStart_ = store_.spheres.x; // the explicit elastic update tests its spheres itself
     sampleFlowAndDrag(time_);
+    lap(phases_.flow);
     accumulateLoads();
+    lap(phases_.loads);
     integrate();
+    lap(phases_.motion);
     if (!wallTally_.empty()) tallyWallLoads();
     trackAffineMotion();
     time_ = static_cast<double>(step_ + 1) * plan_.deltaT; // no drift from summing dt
@@ -177,6 +189,7 @@ void Engine::step()
     if (scene_.physics.bonds && !store_.bonds.truss) checkBreakage();
     updateFiberObservables(store_, scene_.fibers.bentTolerance);
     watchdog();
+    lap(phases_.bookkeeping);
     ++step_;
 }
 

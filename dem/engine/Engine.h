@@ -50,6 +50,17 @@ struct ContactStats {
     long largestParts = 0;    // the most parts one step needed
 };
 
+// Wall time of step()'s phases over the run so far (s, this process: not checkpointed): the profile the run
+// summary prints.
+struct PhaseTimes {
+    double neighbors = 0.0;    // periodic wrap and candidate lists
+    double flow = 0.0;         // flow sampling at every sphere, drag coefficients
+    double loads = 0.0;        // explicit contact laws' loads (constraint laws solve inside motion)
+    double motion = 0.0;       // the scheme's update (with the constraint solve and bond loads)
+    double bookkeeping = 0.0;  // wall tally, affine tracking, breakage, fiber observables, watchdog
+    double total() const { return neighbors + flow + loads + motion + bookkeeping; }
+};
+
 // Per-fiber contact fields of the current state (one entry per fiber; empty without contacts and walls).
 // A rigid fiber's centroid and attitude.
 struct RigidPose {
@@ -96,6 +107,7 @@ public:
     const ParticleStore& store() const { return store_; }
     const ImplicitStats& stats() const { return stats_; }
     const ContactStats& contactStats() const { return contactStats_; }
+    const PhaseTimes& phaseTimes() const { return phases_; }
     const SeedingResult& seeding() const { return seeding_; }
     const std::vector<PlaneWall>& walls() const { return walls_; }
     // Flow foam: spheres whose centre was outside the mesh (not below the outlet) at the start of the last
@@ -212,6 +224,7 @@ private:
     long step_ = 0;
     ImplicitStats stats_;
     ContactStats contactStats_;
+    PhaseTimes phases_;
 
     std::vector<double> Sp_, Cr_;                   // drag coefficients per sphere
     bool constantDrag_ = false;                     // Re = 0 (fluid rho 0), constant mu: Sp and Cr never change
