@@ -344,7 +344,7 @@ RunSummary runCase(const fs::path& caseDir, std::ostream& log, const RunOptions&
     auto writeCheckpoint = [&] {
         flushExits();
         writer->flush(); // the index lists every frame the checkpoint counts
-        StateWriter state;
+        StateWriter state(checkpoint); // streamed: no copy of the state in memory
         state.putText("run/scene", key);
         state.putText("run/governing", how.governing);
         state.putValue("run/frames", static_cast<long>(writer->frameCount()));
@@ -352,7 +352,7 @@ RunSummary runCase(const fs::path& caseDir, std::ostream& log, const RunOptions&
         state.putValue("run/balanceBytes", boundary ? static_cast<long>(balanceFile.tellp()) : 0L);
         engine.saveState(state);
         if (boundary) boundary->saveState(state);
-        state.save(checkpoint);
+        state.commit();
         lastCheckpoint = Clock::now();
     };
     if (first == 0) writeFrame();

@@ -20,11 +20,12 @@ constexpr char magic[8] = {'F', 'N', 'Z', 'C', 'K', 'P', 'T', '1'};
 
 template <class T> void append(std::string& out, T v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); }
 
-} // namespace
+constexpr std::uint64_t checksumStart = 0xcbf29ce484222325ull;
+constexpr std::size_t writeBuffer = std::size_t(1) << 20; // bytes buffered before a write
 
-std::uint64_t checkpointChecksum(const char* data, std::size_t n)
+// FNV-1a continued over more bytes.
+std::uint64_t checksumMore(std::uint64_t h, const char* data, std::size_t n)
 {
-    std::uint64_t h = 0xcbf29ce484222325ull;
     for (std::size_t k = 0; k < n; ++k) {
         h ^= static_cast<unsigned char>(data[k]);
         h *= 0x100000001b3ull;
@@ -32,27 +33,26 @@ std::uint64_t checkpointChecksum(const char* data, std::size_t n)
     return h;
 }
 
-void StateWriter::block(const std::string& name, std::size_t elementSize, std::size_t count, const void* data)
+fs::path temporary(const fs::path& file)
 {
-    append(data_, static_cast<std::uint32_t>(name.size()));
-    data_ += name;
-    append(data_, static_cast<std::uint64_t>(elementSize));
-    append(data_, static_cast<std::uint64_t>(count));
-    if (count > 0) data_.append(static_cast<const char*>(data), elementSize * count);
-}
-
-void StateWriter::save(const fs::path& file) const
-{
-    std::string all(magic, sizeof magic);
-    all += data_;
-    append(all, checkpointChecksum(all.data(), all.size()));
     fs::path tmp = file;
     tmp += ".tmp";
+    return tmp;
+}
+
+int openTemporary(const fs::path& tmp)
+{
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd < 0) throw InputError(locate(tmp.string(), 0, "cannot open the checkpoint for writing"));
+    return fd;
+}
+
+// Writes all of data to fd; closes fd and throws naming tmp on failure.
+void writeAll(int fd, const fs::path& tmp, const char* data, std::size_t size)
+{
     std::size_t done = 0;
-    while (done < all.size()) {
-        const ssize_t n = ::write(fd, all.data() + done, all.size() - done);
+    while (done < size) {
+        const ssize_t n = ::write(fd, data + done, size - done);
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0) {
             ::close(fd);
@@ -60,12 +60,93 @@ void StateWriter::save(const fs::path& file) const
         }
         done += static_cast<std::size_t>(n);
     }
+}
+
+// Syncs and closes fd, then renames tmp to file.
+void publish(int fd, const fs::path& tmp, const fs::path& file)
+{
     const bool synced = ::fsync(fd) == 0;
     ::close(fd);
     if (!synced) throw InputError(locate(tmp.string(), 0, "checkpoint could not be synced to disk"));
     std::error_code ec;
     fs::rename(tmp, file, ec);
     if (ec) throw InputError(locate(file.string(), 0, "cannot rename the new checkpoint into place: " + ec.message()));
+}
+
+} // namespace
+
+std::uint64_t checkpointChecksum(const char* data, std::size_t n) { return checksumMore(checksumStart, data, n); }
+
+StateWriter::StateWriter(const fs::path& file) : file_(file), hash_(checksumStart)
+{
+    fd_ = openTemporary(temporary(file_));
+    buffer_.reserve(writeBuffer);
+    stream(magic, sizeof magic);
+}
+
+StateWriter::~StateWriter()
+{
+    if (fd_ < 0) return;
+    ::close(fd_);
+    std::error_code ec;
+    fs::remove(temporary(file_), ec);
+}
+
+void StateWriter::flushBuffer()
+{
+    writeAll(fd_, temporary(file_), buffer_.data(), buffer_.size());
+    buffer_.clear();
+}
+
+void StateWriter::stream(const char* data, std::size_t size)
+{
+    if (fd_ < 0) throw InputError(locate(file_.string(), 0, "checkpoint written after it was committed"));
+    hash_ = checksumMore(hash_, data, size);
+    if (buffer_.size() + size > writeBuffer) flushBuffer();
+    if (size >= writeBuffer) writeAll(fd_, temporary(file_), data, size);
+    else buffer_.append(data, size);
+}
+
+void StateWriter::block(const std::string& name, std::size_t elementSize, std::size_t count, const void* data)
+{
+    std::string head;
+    append(head, static_cast<std::uint32_t>(name.size()));
+    head += name;
+    append(head, static_cast<std::uint64_t>(elementSize));
+    append(head, static_cast<std::uint64_t>(count));
+    bytes_ += head.size() + elementSize * count;
+    if (file_.empty()) {
+        data_ += head;
+        if (count > 0) data_.append(static_cast<const char*>(data), elementSize * count);
+        return;
+    }
+    stream(head.data(), head.size());
+    if (count > 0) stream(static_cast<const char*>(data), elementSize * count);
+}
+
+void StateWriter::commit()
+{
+    if (file_.empty() || fd_ < 0) throw InputError(locate(file_.string(), 0, "commit of a checkpoint that is not streamed"));
+    std::string tail;
+    append(tail, hash_);
+    buffer_ += tail;
+    flushBuffer();
+    const int fd = fd_;
+    fd_ = -1;
+    publish(fd, temporary(file_), file_);
+}
+
+void StateWriter::save(const fs::path& file) const
+{
+    // magic, blocks, checksum: written from the archive without another copy of it.
+    const fs::path tmp = temporary(file);
+    const int fd = openTemporary(tmp);
+    std::string tail;
+    append(tail, checksumMore(checksumMore(checksumStart, magic, sizeof magic), data_.data(), data_.size()));
+    writeAll(fd, tmp, magic, sizeof magic);
+    writeAll(fd, tmp, data_.data(), data_.size());
+    writeAll(fd, tmp, tail.data(), tail.size());
+    publish(fd, tmp, file);
 }
 
 StateReader::StateReader(const fs::path& file) : file_(file)

@@ -32,8 +32,19 @@ template <> inline constexpr bool storedAsBytes<BondReference> = true;
 template <> inline constexpr bool storedAsBytes<BondStiffness> = true;
 template <> inline constexpr bool storedAsBytes<BondStress> = true;
 
+// Two modes: default-constructed, the archive is kept in memory and save() writes it; constructed with a
+// file, every block goes straight to <file>.tmp as it is put (the state is not copied: a checkpoint of a
+// million spheres costs no memory beyond a write buffer) and commit() publishes it.
 class StateWriter {
 public:
+    StateWriter() = default;
+    // Streamed to <file>.tmp; throws InputError if it cannot be opened.
+    explicit StateWriter(const std::filesystem::path& file);
+    // A streamed archive never committed leaves no temporary file behind.
+    ~StateWriter();
+    StateWriter(const StateWriter&) = delete;
+    StateWriter& operator=(const StateWriter&) = delete;
+
     template <class T> void put(const std::string& name, const std::vector<T>& v)
     {
         static_assert(storedAsBytes<T>);
@@ -46,13 +57,24 @@ public:
     }
     void putText(const std::string& name, const std::string& text) { block(name, 1, text.size(), text.data()); }
 
-    // Writes the archive to `file` atomically (temporary file, fsync, rename).
+    // In-memory archive: writes it to `file` atomically (temporary file, fsync, rename).
     void save(const std::filesystem::path& file) const;
-    std::size_t bytes() const { return data_.size(); }
+    // Streamed archive: appends the checksum, syncs and renames <file>.tmp to <file>.
+    void commit();
+    // Bytes of the blocks so far (both modes).
+    std::size_t bytes() const { return bytes_; }
 
 private:
     void block(const std::string& name, std::size_t elementSize, std::size_t count, const void* data);
-    std::string data_;
+    // Streamed mode: appends bytes to the temporary file through buffer_, updating the checksum.
+    void stream(const char* data, std::size_t size);
+    void flushBuffer();
+    std::string data_; // in memory
+    std::size_t bytes_ = 0;
+    std::filesystem::path file_; // streamed: the target (empty: in memory)
+    int fd_ = -1;
+    std::string buffer_;
+    std::uint64_t hash_ = 0;
 };
 
 // The checksum that ends a checkpoint file: FNV-1a (64 bit) of every byte before it.

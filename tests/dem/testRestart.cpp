@@ -395,3 +395,42 @@ TEST_CASE("a finished run continued with another writeInterval keeps its step an
     REQUIRE(expected.size() > before.size() + 1);
     requireSameFrames(got, expected);
 }
+
+TEST_CASE("a streamed checkpoint is the in-memory one byte for byte, and an abandoned one leaves nothing", "[dem][restart]")
+{
+    // Blocks larger than the 1 MiB write buffer, small ones around them, and text.
+    TempDir dir("demStreamedCheckpoint");
+    std::vector<Vector3d> big(100000);
+    for (std::size_t k = 0; k < big.size(); ++k) big[k] = Vector3d(double(k), -0.5 * double(k), 1e-3 * double(k));
+    const std::vector<int> small{1, 2, 3};
+    auto fill = [&](dem::StateWriter& out) {
+        out.putText("run/scene", "a scene");
+        out.put("small", small);
+        out.put("big", big);
+        out.putValue("time", 0.25);
+        out.put("empty", std::vector<double>{});
+    };
+    dem::StateWriter memory;
+    fill(memory);
+    memory.save(dir / "memory");
+    {
+        dem::StateWriter streamed(dir / "streamed");
+        fill(streamed);
+        CHECK(streamed.bytes() == memory.bytes());
+        streamed.commit();
+    }
+    CHECK(readText(dir / "streamed") == readText(dir / "memory"));
+    const dem::StateReader in(dir / "streamed");
+    std::vector<Vector3d> back;
+    in.get("big", back);
+    CHECK(back == big);
+    {
+        dem::StateWriter abandoned(dir / "abandoned"); // e.g. an exception while the engine saved its state
+        fill(abandoned);
+    }
+    CHECK(!fs::exists(dir / "abandoned"));
+    CHECK(!fs::exists(dir / "abandoned.tmp"));
+    dem::StateWriter twice(dir / "twice");
+    twice.commit();
+    CHECK_THROWS_WITH(twice.commit(), Contains("not streamed"));
+}
