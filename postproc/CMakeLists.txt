@@ -24,7 +24,8 @@ add_library(fnz_nozzlepost
   nozzle/FoamFieldWriter.cpp
   nozzle/SteadyOrientation.cpp
   nozzle/NozzleFrameStats.cpp
-  nozzle/AlignmentContacts.cpp)
+  nozzle/AlignmentContacts.cpp
+  nozzle/WallLoads.cpp)
 target_include_directories(fnz_nozzlepost PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/nozzle)
 target_link_libraries(fnz_nozzlepost PUBLIC fnz_postproc fnz_sampling fnz_polymesh fnz_nozzle PRIVATE fnz_warnings)
 # Per-fiber measures need the DEM module's frame type (dem/io/FiberFile.h).

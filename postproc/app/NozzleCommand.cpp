@@ -16,6 +16,7 @@
 #include "SteadyOrientation.h"
 #include "StreamlineCommand.h"
 #include "TextFile.h"
+#include "WallLoads.h"
 
 #include <algorithm>
 #include <array>
@@ -251,6 +252,13 @@ std::size_t writeMeshFields(const FoamFlow& flow, const io::FiberFileReader& rea
 
 // ---- per-fiber alignment against contacts (the paper's Fig. 14) -----------------------------
 
+// "<frame file>: frame f" for messages (version 1 files: the index file).
+std::string frameWhere(const io::FiberFileReader& reader, const fs::path& h5, std::size_t f)
+{
+    return (reader.version() >= 2 ? h5.parent_path() / io::frameFileName(f) : h5).string() + ": frame " +
+           std::to_string(f);
+}
+
 // The frame's per-fiber contact fields as samples; empty if the frame carries none. `where` names
 // the frame file for errors.
 std::vector<ContactSample> contactSamples(const io::FiberFrame& fr, const std::string& where)
@@ -290,10 +298,7 @@ void writeAlignmentContacts(const fs::path& dir, const fs::path& h5, const io::F
     std::vector<NozzleRegion> sections;
     for (const NozzleRegion& r : regions)
         if (r.kind == "section") sections.push_back(r);
-    const auto where = [&](std::size_t f) {
-        return (reader.version() >= 2 ? h5.parent_path() / io::frameFileName(f) : h5).string() + ": frame " +
-               std::to_string(f);
-    };
+    const auto where = [&](std::size_t f) { return frameWhere(reader, h5, f); };
     std::vector<std::size_t> steady;
     ForceRanges ranges;
     std::size_t withContacts = 0, withFibers = 0;
@@ -334,6 +339,114 @@ void writeAlignmentContacts(const fs::path& dir, const fs::path& h5, const io::F
             sep = ", ";
         }
     out << "\n";
+    out.precision(old);
+}
+
+// ---- fiber-wall loads over the steady window ------------------------------------------------
+
+constexpr const char* wallFieldNames[] = {"fiberWallLoad", "fiberWallNormalLoad", "fiberWallTangentialLoad",
+                                          "fiberWallWear"};
+
+WallTally wallTally(const io::FiberFrame& fr)
+{
+    return {fr.time, fr.wallFace, fr.wallImpulse, fr.wallNormalImpulse, fr.wallTangentialImpulse, fr.wallWear,
+            fr.wallContactTime};
+}
+
+// The fiber-wall fields on the boundary faces of the mesh (zero off the tallied faces).
+void writeWallFields(const FoamFlow& flow, const WallLoads& w)
+{
+    const mesh::PolyMesh& mesh = flow.mesh();
+    const auto nb = static_cast<std::size_t>(mesh.nFaces() - mesh.nInternalFaces());
+    std::vector<Vector3d> load(nb, Vector3d::Zero());
+    std::vector<double> normal(nb, 0.0), tangential(nb, 0.0), wear(nb, 0.0);
+    for (const WallFaceLoad& f : w.faces) {
+        const auto b = static_cast<std::size_t>(f.face - mesh.nInternalFaces());
+        load[b] = f.force / f.area;
+        normal[b] = f.normalLoad / f.area;
+        tangential[b] = f.tangentialLoad / f.area;
+        wear[b] = f.wearPower / f.area;
+    }
+    std::ostringstream window;
+    window.precision(6);
+    window << "mean over the DEM frames t = " << w.tFirst << " to " << w.tLast << " s (" << w.frames
+           << " frames: the tallies' difference over the time difference), per face area |S_f|; 0 off the wall";
+    const fs::path timeDir = flow.caseDir() / flow.timeName();
+    const std::string pa = "[1 -1 -2 0 0 0 0]";
+    writeBoundaryVectorField(timeDir, wallFieldNames[0], mesh, pa, load,
+                             "fiberPost: force of the fibers on the wall face per area, Pa, " + window.str());
+    writeBoundaryScalarField(timeDir, wallFieldNames[1], mesh, pa, normal,
+                             "fiberPost: normal force of the fibers pressing on the wall face per area, Pa, " +
+                                 window.str());
+    writeBoundaryScalarField(timeDir, wallFieldNames[2], mesh, pa, tangential,
+                             "fiberPost: magnitude of the tangential force of the fibers on the wall face per area "
+                             "(mean of the magnitude), Pa, " + window.str());
+    writeBoundaryScalarField(timeDir, wallFieldNames[3], mesh, "[1 0 -3 0 0 0 0]", wear,
+                             "fiberPost: Archard wear rate per area, F_n |v_slip| summed over the touching spheres "
+                             "per face area, W/m2 (times k/H, wear coefficient over hardness: the wall's recession "
+                             "speed in m/s), " + window.str());
+}
+
+// wallLoad.csv, wallLoadAxial.csv, wallLoad.png and (meshFields on) the fiberWall* fields over the
+// steady frames; when the frames carry no wall tallies, a notice (and earlier outputs removed).
+void writeWallLoads(const fs::path& dir, const fs::path& h5, const io::FiberFileReader& reader, const FoamFlow& flow,
+                    const nozzle::NozzleGeometry& g, double steadyStart, const NozzleSettings& s, std::ostream& out,
+                    std::ostream& log)
+{
+    const auto where = [&](std::size_t f) { return frameWhere(reader, h5, f); };
+    const fs::path timeDir = flow.caseDir() / flow.timeName();
+    const auto skip = [&](const std::string& why) {
+        for (const char* f : {"wallLoad.csv", "wallLoadAxial.csv", "wallLoad.png"}) fs::remove(dir / f);
+        for (const char* f : wallFieldNames) fs::remove(timeDir / f);
+        out << "fiberPost: wall loads skipped: " << why << "\n";
+    };
+    WallLoadWindow window(flow.mesh(), g, s.wallAxialBins);
+    std::size_t steady = 0, withWall = 0;
+    for (std::size_t f = 0; f < reader.frameCount(); ++f) {
+        const io::FiberFrame fr = reader.frame(f);
+        if (fr.time < steadyStart) continue;
+        ++steady;
+        if (fr.wallFace.empty()) continue;
+        if (withWall != steady - 1)
+            throw InputError(where(f) + ": carries wall tallies (group wall) while the earlier steady frames do not");
+        ++withWall;
+        window.add(wallTally(fr), where(f));
+    }
+    if (withWall == 0) {
+        skip("the frames of " + h5.string() + " carry no wall tallies (a scene without a mesh wall or physics/walls)");
+        return;
+    }
+    if (withWall != steady)
+        throw InputError(h5.string() + ": " + std::to_string(steady - withWall) + " of " + std::to_string(steady) +
+                         " steady frames carry no wall tallies (group wall) while the others do");
+    if (window.frames() < 2) {
+        skip("the steady window holds " + std::to_string(window.frames()) + " frame; the mean loads need two");
+        return;
+    }
+    const WallLoads w = window.result(s.batches);
+    foam::writeFileAtomic(dir / "wallLoad.csv", wallLoadTable(w, flow.mesh()));
+    foam::writeFileAtomic(dir / "wallLoadAxial.csv", wallLoadAxialTable(w));
+    if (s.meshFields) writeWallFields(flow, w);
+    runPlot("plotWallLoad.py",
+            {(dir / "wallLoadAxial.csv").string(), (dir / "wallLoad.png").string(),
+             foam::formatNumber(g.capillaryLength), foam::formatNumber(g.coneTopZ()),
+             foam::formatNumber(g.totalLength())},
+            log);
+
+    // The axial bin of the highest wear rate per area (over bins with wall area).
+    const WallAxialBin* peak = &w.axial.front();
+    for (const WallAxialBin& x : w.axial)
+        if (x.area > 0.0 && (!(peak->area > 0.0) || x.wearPower / x.area > peak->wearPower / peak->area)) peak = &x;
+    const auto old = out.precision(4);
+    out << "fiberPost: wall load over t = " << w.tFirst << " to " << w.tLast << " s (" << w.frames << " frames, "
+        << w.faces.size() << " wall faces): normal " << w.normalLoad << " +- " << w.normalLoadStdError
+        << " N, tangential " << w.tangentialLoad << " N, wear power " << w.wearPower << " +- " << w.wearPowerStdError
+        << " W; peak wear rate " << peak->wearPower / peak->area << " +- " << peak->wearPowerStdError / peak->area
+        << " W/m2 at z = " << peak->zLo * 1e3 << " - " << peak->zHi * 1e3 << " mm (" << peak->section << ")\n";
+    if (s.meshFields)
+        out << "fiberPost: wrote fiberWallLoad, fiberWallNormalLoad, fiberWallTangentialLoad (Pa), fiberWallWear (W/m2) "
+               "on the wall patch into "
+            << timeDir.string() << "\n";
     out.precision(old);
 }
 
@@ -392,13 +505,16 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
     std::ostringstream alignment;
     writeAlignmentContacts(dir, h5, reader, regions, g, steadyStart, s.alignment, section, alignment, log);
 
-    // 4. The streamline Folgar-Tucker model on the same flow; 5. the binned orientation field.
+    // 4. The streamline Folgar-Tucker model on the same flow; 5. the binned orientation field; 6. the
+    // fiber-wall loads over the steady window (printed below).
     const FoamFlow flow(caseDir, s.flowTime, s.schemes);
     const StreamlineModelResult ft = runStreamlineAnalysis(flow, s, dir, out);
     std::size_t fieldFrames = 0, outside = 0, samples = 0;
     if (s.meshFields) samples = writeMeshFields(flow, reader, steadyStart, fieldFrames, outside);
+    std::ostringstream wall;
+    writeWallLoads(dir, h5, reader, flow, g, steadyStart, s, wall, log);
 
-    // 6. Summary table, plots, printed summary.
+    // 7. Summary table, plots, printed summary.
     const std::vector<double>& bins = s.regions.radialBins;
     const std::string centreName = radialBinName(section, bins[0], bins[1]);
     const std::string edgeName = radialBinName(section, bins[bins.size() - 2], bins.back());
@@ -443,6 +559,7 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
         out << "fiberPost: wrote fiberA, fiberAzz, fiberCount (" << samples << " centroid samples over " << fieldFrames
             << " frames, " << outside << " outside the mesh) into " << (flow.caseDir() / flow.timeName()).string()
             << "\n";
+    out << wall.str();
     out << "fiberPost: wrote " << dir.string() << "/\n";
     out.precision(old);
     return 0;

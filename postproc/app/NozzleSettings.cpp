@@ -85,6 +85,15 @@ void readAlignmentDict(const Dictionary& d, NozzleSettings& s)
     if (d.found("forceBins")) s.alignment.forceBins = integer("forceBins");
 }
 
+void readWallLoadDict(const Dictionary& d, NozzleSettings& s)
+{
+    d.requireOnly({"axialBins"});
+    if (!d.found("axialBins")) return;
+    const double x = d.getInRange("axialBins", 1, 10000, "(an integer)");
+    if (x != std::floor(x)) d.fail("axialBins", "expected an integer from 1 to 10000");
+    s.wallAxialBins = static_cast<int>(x);
+}
+
 } // namespace
 
 bool sceneUsesFoamFlow(const fs::path& caseDir)
@@ -119,7 +128,7 @@ NozzleInputs readNozzleInputs(const fs::path& caseDir)
     if (!fs::exists(in.dictFile)) return in;
     const Dictionary d = Dictionary::read(in.dictFile);
     d.requireOnly({"aspectRatio", "volumeFraction", "Ci", "closure", "flowTime", "streamlineFT", "regions",
-                   "steadyState", "meshFields", "fiberVolume", "alignmentContacts"});
+                   "steadyState", "meshFields", "fiberVolume", "alignmentContacts", "wallLoad"});
     if (d.found("aspectRatio")) in.aspectRatio = d.getPositive("aspectRatio");
     if (d.found("volumeFraction")) s.volumeFraction = d.getInRange("volumeFraction", 0.0, 1.0, "(fraction)");
     if (d.found("Ci")) in.ci = d.getNonNegative("Ci");
@@ -131,6 +140,7 @@ NozzleInputs readNozzleInputs(const fs::path& caseDir)
     if (d.found("regions")) readRegionsDict(d.subDict("regions"), s);
     if (d.found("steadyState")) readSteadyDict(d.subDict("steadyState"), s);
     if (d.found("alignmentContacts")) readAlignmentDict(d.subDict("alignmentContacts"), s);
+    if (d.found("wallLoad")) readWallLoadDict(d.subDict("wallLoad"), s);
     s.alignment.batches = s.batches;
     return in;
 }

@@ -34,6 +34,7 @@ struct NozzleSettings {
     bool meshFields = true;
     std::optional<double> fiberVolume; // m3; none: each fiber's envelope from its spheres
     AlignmentContactSettings alignment; // batches: steadyState/batches
+    int wallAxialBins = 40;             // wallLoad/axialBins: equal bins along z of wallLoadAxial.csv
 };
 
 // Reads <case>/system/nozzleDict (required), <case>/system/fiberPostDict and

@@ -1,5 +1,7 @@
-// OpenFOAM ASCII volume fields written by fiberPost (volScalarField, volSymmTensorField): FoamFile
-// header, dimensionless internal values and a `calculated` boundaryField with the owner-cell values.
+// OpenFOAM ASCII volume fields written by fiberPost: cell fields (volScalarField, volSymmTensorField:
+// FoamFile header, dimensionless internal values and a `calculated` boundaryField with the owner-cell
+// values) and boundary fields (volScalarField, volVectorField: internalField uniform 0, every patch
+// `calculated` with values per face), which ParaView shows on the patches.
 #pragma once
 
 #include "PolyMesh.h"
@@ -19,5 +21,15 @@ void writeVolScalarField(const std::filesystem::path& timeDir, const std::string
 void writeVolSymmTensorField(const std::filesystem::path& timeDir, const std::string& name,
                              const mesh::PolyMesh& mesh, const std::vector<Eigen::Matrix3d>& values,
                              const std::string& note);
+
+// Fields that live on the boundary: one value per boundary face (face f at f - nInternalFaces()), the
+// internal field uniform zero. A patch whose values are all zero is written `value uniform 0`, empty
+// patches `empty`. `dimensions`: OpenFOAM's exponents of kg m s K mol A cd, e.g. "[1 -1 -2 0 0 0 0]" (Pa).
+void writeBoundaryScalarField(const std::filesystem::path& timeDir, const std::string& name,
+                              const mesh::PolyMesh& mesh, const std::string& dimensions,
+                              const std::vector<double>& boundaryValues, const std::string& note);
+void writeBoundaryVectorField(const std::filesystem::path& timeDir, const std::string& name,
+                              const mesh::PolyMesh& mesh, const std::string& dimensions,
+                              const std::vector<Eigen::Vector3d>& boundaryValues, const std::string& note);
 
 } // namespace fnz::postproc

@@ -1,11 +1,15 @@
 // The shipped ParaView state postproc/plots/nozzleState.py loads a nozzle case in pvpython: the
 // flow and the DEM fibers together, the section coloured by fiberAzz, tubes for the fibers, and
-// the animation stepping through the DEM frames only (the flow held at its converged field).
+// the animation stepping through the DEM frames only (the flow held at its converged field); and
+// fiberPost's wall field fiberWallWear on the wall patch of nozzle.foam, one value per wall face (the
+// short run's wall loads are 0: the values themselves are checked in postprocTests "[wall]").
 #include "TestSupport.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 
 namespace fs = std::filesystem;
 using Catch::Contains;
@@ -42,6 +46,49 @@ TEST_CASE("the ParaView state opens the flow and the fibers of a nozzle case tog
     const auto cells = pv.output.find("fiberAzz (");
     REQUIRE(cells != std::string::npos);
     CHECK(std::stol(pv.output.substr(cells + 10)) > 0); // section cells that hold fibers
+
+    // fiberPost's fiber-wall fields on the wall patch of nozzle.foam, as ParaView's built-in reader shows
+    // them: one value per wall face (the rows of wallLoad.csv), summing to the table's wear rates (ParaView
+    // reads 32-bit floats).
+    const std::string table = fnz::test::readText(c / "postProcessing/fiberPost/wallLoad.csv");
+    std::size_t faces = 0;
+    double wearSum = 0.0;
+    {
+        std::istringstream in(table);
+        std::string line;
+        std::getline(in, line);
+        REQUIRE(line.find(",wearRate,") != std::string::npos);
+        const auto column = std::count(line.begin(), line.begin() + static_cast<long>(line.find(",wearRate,")) + 1, ',');
+        while (std::getline(in, line)) {
+            std::istringstream l(line);
+            std::string cell;
+            for (long k = 0; k <= column; ++k) std::getline(l, cell, ',');
+            wearSum += std::stod(cell);
+            ++faces;
+        }
+    }
+    REQUIRE(faces > 0);
+    fnz::test::writeText(tmp / "wall.py",
+                         "import sys\n"
+                         "from paraview.simple import OpenFOAMReader\n"
+                         "from paraview import servermanager\n"
+                         "r = OpenFOAMReader(FileName=sys.argv[1])\n"
+                         "r.MeshRegions = [m for m in r.MeshRegions.Available if m in ('patch/wall', 'wall')][:1]\n"
+                         "r.CellArrays = ['fiberWallWear']\n"
+                         "r.UpdatePipeline(max(r.TimestepValues))\n"
+                         "it = servermanager.Fetch(r).NewIterator()\n"
+                         "it.InitTraversal()\n"
+                         "block = it.GetCurrentDataObject()\n"
+                         "a = block.GetCellData().GetArray('fiberWallWear')\n"
+                         "print('wall cells', block.GetNumberOfCells(), 'fiberWallWear sum %.9e' % sum(a.GetValue(i) "
+                         "for i in range(a.GetNumberOfTuples())))\n");
+    const auto wall = run("pvpython '" + (tmp / "wall.py").string() + "' '" + (c / "nozzle.foam").string() + "'");
+    INFO(wall.output);
+    REQUIRE(wall.status == 0);
+    CHECK_THAT(wall.output, Contains("wall cells " + std::to_string(faces) + " fiberWallWear sum "));
+    const auto sum = wall.output.find("fiberWallWear sum ");
+    REQUIRE(sum != std::string::npos);
+    CHECK(std::stod(wall.output.substr(sum + 18)) == Approx(wearSum).epsilon(1e-6).margin(1e-30));
 
     // The picture (renderCase): PNG and PDF, coloured by A_zz on fiberPost's regions. Rendering needs
     // an X server (xvfb-run); one that fails to connect ("bad X server connection", seen on loaded

@@ -2,6 +2,7 @@
 // DEM module's FiberFileWriter) in the real OpenFOAM nozzle case, with orientations, positions
 // and exit records whose regional statistics are known or recomputed here independently.
 #include "ConvergedCases.h"
+#include "CsvRows.h"
 #include "FiberFile.h"
 #include "FiberTable.h"
 #include "TestSupport.h"
@@ -19,6 +20,8 @@
 #include <tuple>
 
 using Eigen::Vector3d;
+using fnz::test::num;
+using fnz::test::readCsv;
 using fnz::test::run;
 using fnz::test::TempDir;
 namespace fs = std::filesystem;
@@ -142,29 +145,6 @@ void writeExits(const fs::path& dir, int n)
     }
     fnz::test::writeText(dir / "dem" / "exits.csv", t.str());
 }
-
-std::vector<std::map<std::string, std::string>> readCsv(const fs::path& file)
-{
-    std::istringstream in(fnz::test::readText(file));
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> header;
-    {
-        std::istringstream h(line);
-        for (std::string c; std::getline(h, c, ',');) header.push_back(c);
-    }
-    std::vector<std::map<std::string, std::string>> rows;
-    while (std::getline(in, line)) {
-        std::istringstream l(line);
-        std::map<std::string, std::string> row;
-        std::size_t k = 0;
-        for (std::string c; std::getline(l, c, ',');) row[header.at(k++)] = c;
-        rows.push_back(row);
-    }
-    return rows;
-}
-
-double num(const std::map<std::string, std::string>& row, const std::string& key) { return std::stod(row.at(key)); }
 
 } // namespace
 
@@ -571,6 +551,9 @@ TEST_CASE("nozzle scene input errors name the file and entry", "[postproc][nozzl
     fails("alignmentContacts { maxCount 2.5; }\n", {"alignmentContacts/maxCount", "expected an integer from 1 to 1000"});
     fails("alignmentContacts { forceBins 0; }\n", {"alignmentContacts/forceBins"});
     fails("alignmentContacts { bins 3; }\n", {"unknown entry 'alignmentContacts/bins'"});
+    fails("wallLoad { axialBins 0; }\n", {"wallLoad/axialBins"});
+    fails("wallLoad { axialBins 2.5; }\n", {"wallLoad/axialBins", "expected an integer from 1 to 10000"});
+    fails("wallLoad { slabs 3; }\n", {"unknown entry 'wallLoad/slabs'"});
 }
 
 namespace {
