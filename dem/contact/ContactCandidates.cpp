@@ -173,7 +173,7 @@ double ContactCandidates::skinFor(double nonAffine, double strain) const
 }
 
 void ContactCandidates::rebuild(std::span<const Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
-                                std::span<const PlaneWall> walls, double skin)
+                                std::span<const PlaneWall> walls, double skin, std::span<const int> ring)
 {
     skin_ = skin > 0.0 ? skin : baseSkin_;
     xBuild_.assign(x.begin(), x.end());
@@ -182,7 +182,7 @@ void ContactCandidates::rebuild(std::span<const Vector3d> x, std::span<const dou
     strain_ = 0.0;
     aMax_ = radius.empty() ? 0.0 : *std::max_element(radius.begin(), radius.end());
     const std::size_t n = x.size();
-    if (contacts_) list_.build(x, radius, fiber, skin_);
+    if (contacts_) list_.build(x, radius, fiber, skin_, ring);
 
     // Sphere-wall candidates: spheres within the skin of a wall.
     wallSphere_.clear();

@@ -45,8 +45,11 @@ public:
     bool staleAfter(std::span<const Eigen::Vector3d> x, std::span<const Eigen::Vector3d> move,
                     std::span<const Eigen::Vector3d> flowMove, double strain) const;
     // New lists at positions x, with the base skin or (skin > 0) a larger one until the next rebuild.
+    // `ring`: each sphere's ring index along its fiber, for self-contact (setSelfContact; empty: none).
     void rebuild(std::span<const Eigen::Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
-                 std::span<const PlaneWall> walls, double skin = 0.0);
+                 std::span<const PlaneWall> walls, double skin = 0.0, std::span<const int> ring = {});
+    // Pairs of one fiber whose rings are at least `gap` apart are candidates too (0: none; elastic fibers).
+    void setSelfContact(int gap) { list_.setSelfContact(gap); }
     // The skin that keeps lists built now valid over a step moving the spheres by at most `nonAffine` (m)
     // relative to the flow with shear strain `strain`; and the largest skin minimum images allow (m).
     double skinFor(double nonAffine, double strain) const;

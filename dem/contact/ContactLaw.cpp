@@ -38,11 +38,12 @@ void ContactLaw::evaluate(const ContactCandidates& c, const ContactInputs& in, F
                           std::span<Vector3d> T)
 {
     computeLoads(c, in, bodies);
-    gather(c, in.x.size(), F, T);
+    gather(c, in.fiber, F, T);
 }
 
-void ContactLaw::gather(const ContactCandidates& c, std::size_t n, std::span<Vector3d> F, std::span<Vector3d> T)
+void ContactLaw::gather(const ContactCandidates& c, std::span<const int> fiber, std::span<Vector3d> F, std::span<Vector3d> T)
 {
+    const std::size_t n = fiber.size();
     const PairList& pl = c.pairs();
     const std::size_t P = c.pairCount();
     const std::vector<int>& wallStart = c.wallStart();
@@ -61,8 +62,8 @@ void ContactLaw::gather(const ContactCandidates& c, std::size_t n, std::span<Vec
                 const int p = pl.incident[e];
                 const bool lubricated = !lubricated_.empty() && lubricated_[p];
                 if (!touching_[p] && !lubricated) continue;
-                if (touching_[p]) {
-                    ++touching;
+                if (touching_[p] && fiber[static_cast<std::size_t>(pl.i[p])] != fiber[static_cast<std::size_t>(pl.j[p])]) {
+                    ++touching; // contacts with other fibers (a bent fiber's self-contacts load it, not counted)
                     fresh += fresh_[p];
                     biggest = std::max(biggest, force_[p].norm());
                 }

@@ -94,7 +94,8 @@ public:
     void loadState(const StateReader& in, const ContactCandidates& c);
 
     // Per-sphere results of the last evaluation: contacts with other fibers (touching: carrying a load),
-    // those new in this evaluation, the largest pair force (N) and the summed wall force.
+    // those new in this evaluation, the largest such pair force (N) and the summed wall force. Self-contacts
+    // of a bent fiber are in the loads, not in these counts.
     const std::vector<int>& sphereContacts() const { return contacts_; }
     const std::vector<int>& sphereNewContacts() const { return newContacts_; }
     const std::vector<double>& sphereMaxForce() const { return maxForce_; }
@@ -131,7 +132,7 @@ protected:
 
 private:
     template <class Self, class IO> static void stateFields(Self& self, const IO& io);
-    void gather(const ContactCandidates& c, std::size_t spheres, std::span<Eigen::Vector3d> F, std::span<Eigen::Vector3d> T);
+    void gather(const ContactCandidates& c, std::span<const int> fiber, std::span<Eigen::Vector3d> F, std::span<Eigen::Vector3d> T);
     std::vector<int> contacts_, newContacts_;
     std::vector<double> maxForce_;
     std::vector<Eigen::Vector3d> wallForce_;

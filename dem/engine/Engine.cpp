@@ -60,6 +60,15 @@ Engine::Engine(SceneParams scene) : scene_(std::move(scene)), work_(std::make_un
         candidates_ = std::make_unique<ContactCandidates>(scene_.domain, scene_.contacts.skin * d, scene_.physics.contacts,
                                                           walls_.size(), std::holds_alternative<SimpleShear>(scene_.flow.field),
                                                           foam && scene_.physics.walls ? &foam->wall() : nullptr);
+        if (scene_.fibers.model == FiberModel::elastic && scene_.physics.contacts) {
+            // A bending fiber can meet itself: pairs of its spheres whose rings are far enough apart not to
+            // touch when straight (ring gap m with m x ringSpacing beyond the sphere diameter; at least 2,
+            // adjacent rings being bonded) are candidates like pairs of two fibers.
+            const double spacing = scene_.fibers.layout.ringSpacing;
+            selfContactGap_ = 2;
+            while (selfContactGap_ * spacing <= 1.01 * d) ++selfContactGap_;
+            candidates_->setSelfContact(selfContactGap_);
+        }
         if (scene_.contacts.model == ContactModel::hard)
             law_ = std::make_unique<HardContactLaw>(scene_.contacts, d, scene_.interactions, scene_.fluid.mu);
         else law_ = std::make_unique<HertzMindlinLaw>(scene_.contacts);
@@ -210,7 +219,15 @@ void Engine::updateNeighbors(bool wrap)
 void Engine::rebuildCandidates(double skin)
 {
     law_->beforeRebuild(*candidates_);
-    candidates_->rebuild(store_.spheres.x, store_.spheres.radius, store_.spheres.fiber, walls_, skin);
+    if (selfContactGap_ > 0) {
+        // Each sphere's ring along its fiber, for the self-contacts of bending fibers.
+        const FiberArrays& f = store_.fibers;
+        ring_.resize(store_.spheres.size());
+        for (std::size_t n = 0; n < f.size(); ++n)
+            for (int k = 0; k < f.sphereCount[n]; ++k)
+                ring_[static_cast<std::size_t>(f.firstSphere[n] + k)] = k / std::max(1, f.spheresPerRing[n]);
+    }
+    candidates_->rebuild(store_.spheres.x, store_.spheres.radius, store_.spheres.fiber, walls_, skin, ring_);
     law_->afterRebuild(*candidates_);
     ++contactStats_.neighborBuilds;
 }
@@ -319,17 +336,20 @@ void Engine::tallyWallLoads()
     const std::vector<Vector3d>& velocity = stepVelocities();
     const std::vector<Vector3d>& spin = meanMotion ? stepOmega_ : s.omega;
     const double dt = plan_.deltaT;
+    // The wall's plane where the law evaluated the contact: at the start of the step (the explicit elastic
+    // update does not keep those positions: its end positions, a step of motion away).
+    const std::vector<Vector3d>& x = explicitElastic() ? s.x : xStart_;
     std::size_t counted = std::numeric_limits<std::size_t>::max(), countedEntry = 0; // contact time once per sphere and face
     for (std::size_t c = 0; c < touching.size(); ++c) {
         if (!touching[c] || !candidates_->isMeshWall(c)) continue;
         const auto k = static_cast<std::size_t>(sphere[c]);
         double distance = 0.0;
-        const Vector3d n = candidates_->wallPlane(c, s.x[k], walls_, distance).normal; // into the fluid
-        const Vector3d point = s.x[k] - s.radius[k] * n;
+        const Vector3d n = candidates_->wallPlane(c, x[k], walls_, distance).normal; // into the fluid
+        const Vector3d point = x[k] - s.radius[k] * n;
         const mesh::WallSurface::Hit hit = wall.closest(point);
         if (hit.triangle < 0) continue;
         const auto e = static_cast<std::size_t>(wallTriangleEntry_[static_cast<std::size_t>(hit.triangle)]);
-        const Vector3d v = velocity[k] + spin[k].cross(point - s.x[k]);
+        const Vector3d v = velocity[k] + spin[k].cross(point - x[k]);
         const Vector3d onWall = -load[c];
         const double normal = std::max(-onWall.dot(n), 0.0);
         const Vector3d slip = v - v.dot(n) * n;

@@ -260,6 +260,10 @@ private:
     std::unique_ptr<ContactLaw> law_;
     std::vector<PlaneWall> walls_;
     WallLoadTally wallTally_;
+    // Elastic fibers with contacts: the smallest ring gap of one fiber's sphere pairs that are contact
+    // candidates (0: none), and each sphere's ring (scratch of the rebuilds).
+    int selfContactGap_ = 0;
+    std::vector<int> ring_;
     std::vector<int> wallTriangleEntry_; // per mesh-wall triangle: its face's entry in wallTally_
     std::vector<Eigen::Vector3d> contactF_, contactT_, stepV_, stepOmega_, loadF_, loadT_;
     std::vector<double> contactMass_;

@@ -20,8 +20,10 @@ constexpr double maxCellsPerSphere = 4.0;
 
 NeighborList::NeighborList(const Domain& domain, double skin) : domain_(domain), skin_(skin) {}
 
-void NeighborList::build(std::span<const Vector3d> x, std::span<const double> radius, std::span<const int> fiber)
+void NeighborList::build(std::span<const Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
+                         std::span<const int> ring)
 {
+    const bool self = selfGap_ > 0 && ring.size() == x.size();
     const std::size_t n = x.size();
     ++builds_;
     pairs_ = PairList{};
@@ -79,14 +81,16 @@ void NeighborList::build(std::span<const Vector3d> x, std::span<const double> ra
     cellX_.resize(n);
     cellRadius_.resize(n);
     cellFiber_.resize(n);
+    cellRing_.resize(self ? n : 0);
     for (std::size_t c = 0; c < n; ++c) {
         const std::size_t k = static_cast<std::size_t>(cellSpheres_[c]);
         cellX_[c] = x[k];
         cellRadius_[c] = radius[k];
         cellFiber_[c] = fiber[k];
+        if (self) cellRing_[c] = ring[k];
     }
 
-    // Pairs i < j of different fibers within the cutoff, row by row; rows of a block of spheres go to
+    // Pairs i < j of different fibers (or of one fiber, rings selfGap_ apart) within the cutoff, row by row; rows of a block of spheres go to
     // that thread's buffer, buffers are joined in thread order (the serial order for any thread count).
     const bool periodic = domain_.periodic;
     const int threads = threadCount();
@@ -100,6 +104,7 @@ void NeighborList::build(std::span<const Vector3d> x, std::span<const double> ra
             const Vector3d xi = x[ii];
             const double ri = radius[ii];
             const int fi = fiber[ii];
+            const int ringI = self ? ring[ii] : 0;
             const std::array<int, 3> at{c % dims[0], (c / dims[0]) % dims[1], c / (dims[0] * dims[1])};
             // Neighbour cells per axis, each once (an axis with fewer than three cells wraps onto itself).
             std::array<std::array<int, 3>, 3> near{};
@@ -119,7 +124,8 @@ void NeighborList::build(std::span<const Vector3d> x, std::span<const double> ra
                         const int cc = near[0][cx] + dims[0] * (near[1][cy] + dims[1] * near[2][cz]);
                         for (int s = cellStart_[cc]; s < cellStart_[cc + 1]; ++s) {
                             const int j = cellSpheres_[s];
-                            if (j <= i || cellFiber_[s] == fi) continue;
+                            if (j <= i) continue;
+                            if (cellFiber_[s] == fi && (!self || std::abs(cellRing_[s] - ringI) < selfGap_)) continue;
                             const Vector3d raw = cellX_[s] - xi;
                             const double reach = ri + cellRadius_[s] + skin_;
                             // Without periodic images the raw separation decides at once.

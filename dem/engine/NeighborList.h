@@ -31,13 +31,19 @@ public:
     // skin: m. The scene guarantees periodic box lengths above two cutoffs (minimum image is unique).
     NeighborList(const Domain& domain, double skin);
 
-    void build(std::span<const Eigen::Vector3d> x, std::span<const double> radius, std::span<const int> fiber);
+    // Pairs of different fibers; with `ring` (each sphere's ring index along its fiber) and a self-contact
+    // gap (setSelfContact), also pairs of one fiber whose rings are at least that gap apart.
+    void build(std::span<const Eigen::Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
+               std::span<const int> ring = {});
     // The same with another skin (m) from now on.
-    void build(std::span<const Eigen::Vector3d> x, std::span<const double> radius, std::span<const int> fiber, double skin)
+    void build(std::span<const Eigen::Vector3d> x, std::span<const double> radius, std::span<const int> fiber, double skin,
+               std::span<const int> ring = {})
     {
         skin_ = skin;
-        build(x, radius, fiber);
+        build(x, radius, fiber, ring);
     }
+    // Self-contact of bending fibers: pairs of one fiber whose ring indices differ by at least `gap` (0: none).
+    void setSelfContact(int gap) { selfGap_ = gap; }
 
     const PairList& pairs() const { return pairs_; }
     double skin() const { return skin_; }
@@ -57,7 +63,8 @@ private:
     std::vector<int> cellOf_, cellStart_, cellSpheres_;
     std::vector<Eigen::Vector3d> cellX_; // positions, radii and fibers in cell order
     std::vector<double> cellRadius_;
-    std::vector<int> cellFiber_;
+    std::vector<int> cellFiber_, cellRing_;
+    int selfGap_ = 0;
 };
 
 } // namespace fnz::dem

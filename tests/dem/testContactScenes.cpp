@@ -225,3 +225,43 @@ TEST_CASE("an overlap beyond contacts/maxOverlap stops the run naming step, fibe
                                    Contains("contacts/maxOverlap"));
     }
 }
+
+TEST_CASE("a folding elastic fiber meets itself: its non-adjacent spheres touch and do not pass through", "[dem][contact][elastic]")
+{
+    // A soft 10-sphere chain along x with its two middle spheres held: the end spheres are pushed up and
+    // inwards, so the arms fold over and press against each other (the bending resistance is ~50x below
+    // the push). Without self-contact the arms would pass through each other; with it the closest pair of
+    // spheres at least two rings apart stays at the Hertz overlap of the push (well below 1 % of d), and it
+    // carries load while a fiber alone has no contacts with other fibers.
+    const double d = 10e-6, F = 1e-6;
+    std::ostringstream s;
+    s << "flow { type simpleShear; shearRate 1e-3; }\nfluid { mu 1; rho 0; }\n"
+      << "fibers { model elastic; layout chain; rings 10; ringSpacing " << d << "; sphereDiameter " << d
+      << "; direction (1 0 0); bonds { youngsModulus 1e5; } }\n"
+      << "time { endTime 2e-2; writeInterval 2e-2; deltaT auto; scheme bdf2; }\n"
+      << "physics { contacts on; walls off; }\n";
+    fnz::dem::Engine e(sceneFromText(s.str()));
+    e.fixedSpheres()[4] = e.fixedSpheres()[5] = 1;
+    e.externalForce()[0] = F * Vector3d(1.0, 1.0, 0.0).normalized();
+    e.externalForce()[9] = F * Vector3d(-1.0, 1.0, 0.0).normalized();
+    double closest = 1e300;
+    bool selfLoaded = false;
+    long contactsWithOthers = 0;
+    while (e.stepIndex() < e.plan().steps) {
+        e.step();
+        const auto& x = e.store().spheres.x;
+        for (int i = 0; i < 10; ++i)
+            for (int j = i + 2; j < 10; ++j) closest = std::min(closest, (x[i] - x[j]).norm());
+        for (const Vector3d& f : e.contactForce()) selfLoaded = selfLoaded || f.norm() > 0.0;
+        for (int c : e.contactLaw()->sphereContacts()) contactsWithOthers += c;
+    }
+    INFO("closest non-adjacent pair " << closest / d << " d, arms' ends at " << e.store().spheres.x[0].transpose() << " and "
+                                      << e.store().spheres.x[9].transpose());
+    CHECK(selfLoaded);
+    CHECK(contactsWithOthers == 0);
+    // The arms folded up until the ends met above the middle (pushed inwards, they would cross x = 0).
+    CHECK(e.store().spheres.x[0].y() > 3.0 * d);
+    CHECK(e.store().spheres.x[0].x() < 0.0);
+    CHECK(closest > 0.99 * d);
+    CHECK(closest < 1.01 * d);
+}
