@@ -314,4 +314,40 @@ TEST_CASE("fiber-wall loads per wall face: a fiber pressed on the pipe wall and 
         for (const Vector3d& impulse : w.impulse) total += impulse;
         CHECK(total.dot(outward) / sum(w.normalImpulse) == Approx(1.0).margin(1e-3)); // pressed along the facet normal
     }
+
+    // With friction 0.5 (hard contacts) the same fiber sticks: the flow's drag on it, Sp sum_k u(x_k) (half
+    // of mu F), is what the wall holds: the net tangential force on the wall. (The summed magnitudes are
+    // larger: the shear's torque on the fiber is held by a couple of opposite tangential loads.) It creeps
+    // by the solver's tolerance, no more.
+    std::ostringstream s;
+    s.precision(17);
+    s << "flow { type foam; }\nfluid { mu 1000; rho 0; }\n"
+      << "fibers { model rigid; layout chain; rings 2; ringSpacing " << d << "; sphereDiameter " << d << "; centre ("
+      << start.x() << " " << start.y() << " " << start.z() << "); direction (0 0 1); }\n"
+      << "time { endTime 0.005; writeInterval 0.005; deltaT auto; scheme midpoint; maxStrainPerStep 0.01; }\n"
+      << "physics { contacts off; walls on; }\ncontacts { model hard; friction 0.5; }\n";
+    writeScene(dir, s.str());
+    fnz::dem::Engine engine(fnz::dem::readScene(dir));
+    for (auto& f : engine.externalForce()) f = F * outward;
+    for (int n = 0; n < 5; ++n) engine.step();
+    const fnz::dem::WallLoadTally& w0 = engine.wallLoads();
+    auto sum = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); };
+    const double tangential0 = sum(w0.tangentialImpulse), wear0 = sum(w0.wear), t0 = engine.time();
+    const std::vector<Vector3d> w0Impulse = w0.impulse;
+    const Vector3d x0 = engine.store().fibers.centroid[0];
+    Vector3d drag = Vector3d::Zero();
+    for (std::size_t k = 0; k < 2; ++k)
+        drag += 3.0 * std::numbers::pi * 1000.0 * d * field.sampler().sample(engine.store().spheres.x[k]).u;
+    while (engine.stepIndex() < engine.plan().steps) engine.step();
+    const fnz::dem::WallLoadTally& w = engine.wallLoads();
+    const double window = engine.time() - t0;
+    Vector3d held = Vector3d::Zero();
+    for (std::size_t e = 0; e < w.impulse.size(); ++e) held += w.impulse[e] - w0Impulse[e];
+    held = (held - held.dot(outward) * outward) / window;
+    const double travel = (engine.store().fibers.centroid[0] - x0).norm();
+    INFO("stuck: travel " << travel << " m, net tangential load " << held.transpose() << " N, drag " << drag.transpose()
+                          << " N, summed magnitudes " << (sum(w.tangentialImpulse) - tangential0) / window << " N");
+    CHECK(travel < 0.1 * d);
+    CHECK((held - drag).norm() / drag.norm() < 0.02);
+    CHECK((sum(w.wear) - wear0) <= 1.05 * 2.0 * F * travel); // at most the normal load times the creep
 }
