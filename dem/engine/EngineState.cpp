@@ -7,9 +7,17 @@
 #include "NozzleBoundary.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace fnz::dem {
+
+namespace {
+
+// Loaded sphere positions beyond this many sphere diameters from the origin are refused (Engine::loadState).
+constexpr double farSphereDiameters = 1e8;
+
+} // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Neighbour list (the contact candidates and laws keep their own: dem/contact)
@@ -154,6 +162,35 @@ void Engine::loadState(const StateReader& in)
     for (std::size_t m = 0; m < nb; ++m)
         if (b.i[m] < 0 || b.j[m] < 0 || static_cast<std::size_t>(std::max(b.i[m], b.j[m])) >= ns)
             in.fail("bond " + std::to_string(m) + " refers to spheres beyond those stored");
+    // Values a step reads: every sphere and fiber value finite (the watchdog stops a run before it
+    // writes anything else), spheres of the scene's fiber (radius and mass), and positions within
+    // farSphereDiameters sphere diameters of the origin (the neighbour grid counts its cells, at least a
+    // sphere diameter wide, in int).
+    const auto finiteValues = [&](const char* name, const auto& v, const std::string& what) {
+        for (std::size_t k = 0; k < v.size(); ++k) {
+            bool ok = true;
+            if constexpr (std::is_floating_point_v<std::decay_t<decltype(v[k])>>)
+                ok = std::isfinite(v[k]);
+            else if constexpr (requires { v[k].coeffs(); })
+                ok = v[k].coeffs().allFinite();
+            else if constexpr (requires { v[k].allFinite(); })
+                ok = v[k].allFinite();
+            if (!ok) in.fail(what + " " + std::to_string(k) + " has a non-finite " + name);
+        }
+    };
+    SphereArrays::fields(sp, [&](const char* name, const auto& v) { finiteValues(name, v, "sphere"); });
+    sphereFields(*this, [&](const char* name, const auto& v, const auto&) { finiteValues(name, v, "sphere"); });
+    FiberArrays::fields(f, [&](const char* name, const auto& v) { finiteValues(name, v, "fiber"); });
+    const double far = farSphereDiameters * 2.0 * template_.radius;
+    for (std::size_t k = 0; k < ns; ++k) {
+        if (sp.radius[k] != template_.radius || sp.mass[k] != template_.mass)
+            in.fail("sphere " + std::to_string(k) + " has radius " + foam::formatNumber(sp.radius[k]) + " m and mass " +
+                    foam::formatNumber(sp.mass[k]) + " kg, the scene's fibers are made of spheres of " +
+                    foam::formatNumber(template_.radius) + " m and " + foam::formatNumber(template_.mass) + " kg");
+        if (sp.x[k].cwiseAbs().maxCoeff() > far)
+            in.fail("sphere " + std::to_string(k) + " is more than " + foam::formatNumber(far) + " m (" +
+                    foam::formatNumber(farSphereDiameters) + " sphere diameters) from the origin");
+    }
     std::vector<Eigen::Vector3d> wallVelocity;
     in.get("engine/wallVelocity", wallVelocity);
     if (wallVelocity.size() != walls_.size()) in.fail("the checkpoint and the scene have different plane walls");

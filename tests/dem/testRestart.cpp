@@ -18,8 +18,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 using Catch::Contains;
@@ -123,6 +125,35 @@ void runInterrupted(const fs::path& c, const std::vector<long>& stops, std::ostr
         CHECK(fs::exists(dem::checkpointFile(c)));
     }
     dem::runCase(c, log, dem::RunOptions{});
+}
+
+// A saved checkpoint with value `index` (of `width` doubles each) of entry `name` replaced, its checksum
+// recomputed: the layout of dem/engine/StateArchive.cpp (magic; blocks of u32 name length, name, u64
+// element size, u64 count, bytes; FNV-1a 64 of everything before it), decoded here independently.
+std::string patchedCheckpoint(const std::string& file, const std::string& name, std::size_t index, double value)
+{
+    std::string bytes = readText(file);
+    const std::size_t end = bytes.size() - 8;
+    for (std::size_t at = 8; at < end;) {
+        std::uint32_t length = 0;
+        std::uint64_t elementSize = 0, count = 0;
+        std::memcpy(&length, bytes.data() + at, 4);
+        const std::string blockName = bytes.substr(at + 4, length);
+        std::memcpy(&elementSize, bytes.data() + at + 4 + length, 8);
+        std::memcpy(&count, bytes.data() + at + 12 + length, 8);
+        at += 20 + length;
+        if (blockName == name) {
+            REQUIRE((index + 1) * sizeof(double) <= elementSize * count);
+            std::memcpy(bytes.data() + at + index * sizeof(double), &value, sizeof value);
+            std::uint64_t h = 0xcbf29ce484222325ull;
+            for (std::size_t k = 0; k < end; ++k) h = (h ^ static_cast<unsigned char>(bytes[k])) * 0x100000001b3ull;
+            std::memcpy(bytes.data() + end, &h, 8);
+            return bytes;
+        }
+        at += elementSize * count;
+    }
+    FAIL("no entry " << name << " in the checkpoint");
+    return {};
 }
 
 } // namespace
@@ -292,6 +323,63 @@ TEST_CASE("checkpoints of another scene, corrupt checkpoints and -fresh", "[dem]
         CHECK(dem::runCase(c, freshLog, fresh).firstStep == 0);
         CHECK_THAT(freshLog.str(), Contains("starting at t = 0"));
     }
+}
+
+TEST_CASE("checkpoints with values a step cannot use are refused naming the sphere and the value", "[dem][restart][errors]")
+{
+    // Found by the checkpoint fuzz harness (tests/fuzz/RESULTS.md): a sphere loaded 1e230 m away made the
+    // first step's neighbour grid convert its cell count to int (undefined behaviour).
+    TempDir dir("dem-restart-values");
+    const std::string text = cell("model rigid; aspectRatio 5.67;", "", 0.004);
+    const dem::SceneParams scene = sceneFromText(text);
+    const fs::path ck = dir / "checkpoint";
+    {
+        dem::Engine first(scene);
+        for (int n = 0; n < 3; ++n) first.step();
+        dem::StateWriter out;
+        first.saveState(out);
+        out.save(ck);
+    }
+    const double radius = dem::Engine(scene).store().spheres.radius[0];
+    REQUIRE(radius > 0.0);
+    const auto load = [&](dem::Engine& engine, const std::string& name, std::size_t index, double value) {
+        engine.loadState(dem::StateReader(ck, patchedCheckpoint(ck, name, index, value)));
+    };
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const auto refused = [&](const std::string& name, std::size_t index, double value, const std::string& what) {
+        INFO(name << "[" << index << "] = " << value);
+        dem::Engine resumed(scene);
+        try {
+            load(resumed, name, index, value);
+            FAIL_CHECK("accepted");
+        } catch (const fnz::InputError& e) {
+            CHECK_THAT(e.what(), Contains(ck.string()) && Contains(what));
+        }
+    };
+    std::vector<Vector3d> x;
+    dem::StateReader(ck).get("engine/sphere/x", x);
+    {
+        // Sphere 4's z replaced by its own value (the patch itself): loads and steps.
+        dem::Engine resumed(scene);
+        load(resumed, "engine/sphere/x", 14, x[4].z());
+        CHECK_NOTHROW(resumed.step());
+        CHECK(resumed.stepIndex() == 4);
+    }
+    {
+        // Far from its fiber but within 1e8 sphere diameters: loaded (the step's watchdog judges it).
+        dem::Engine resumed(scene);
+        CHECK_NOTHROW(load(resumed, "engine/sphere/x", 14, 2.0 * radius * 1e8 * 0.99));
+    }
+    // Sphere 4's z (value 14 of the positions): 1e230 m, just beyond 1e8 sphere diameters on either side, NaN.
+    refused("engine/sphere/x", 14, 1e230, "sphere 4 is more than");
+    refused("engine/sphere/x", 14, 2.0 * radius * 1e8 * 1.01, "sphere 4 is more than");
+    refused("engine/sphere/x", 14, -2.0 * radius * 1e8 * 1.01, "(1e+08 sphere diameters) from the origin");
+    refused("engine/sphere/x", 14, nan, "sphere 4 has a non-finite x");
+    refused("engine/sphere/v", 3, std::numeric_limits<double>::infinity(), "sphere 1 has a non-finite v");
+    refused("engine/Sp", 7, nan, "sphere 7 has a non-finite Sp");
+    refused("engine/fiber/centroid", 2, nan, "fiber 0 has a non-finite centroid");
+    refused("engine/sphere/radius", 2, 1.5 * radius, "sphere 2 has radius");
+    refused("engine/sphere/mass", 0, 0.0, "the scene's fibers are made of spheres of");
 }
 
 TEST_CASE("an interrupted nozzle run with inflow continues with the same exits and balance", "[dem][foam][restart]")

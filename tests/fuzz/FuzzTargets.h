@@ -29,9 +29,15 @@ int volField(const std::uint8_t* data, std::size_t size);
 int scene(const std::uint8_t* data, std::size_t size);
 
 // A fiberDEM checkpoint (dem/checkpoint) without its trailing checksum, which the target appends: read by
-// dem::StateReader and loaded into the engine of a small shear cell (contacts, walls, periodic images).
-// Only InputError may end it.
+// dem::StateReader and loaded into the engine of a small shear cell (contacts, walls, periodic images),
+// which then takes three steps. Only InputError (refused checkpoint) or dem::NumericalError (a loaded
+// state that cannot be integrated) may end it.
 int checkpoint(const std::uint8_t* data, std::size_t size);
+
+// What `checkpoint` runs, without catching: the number of steps taken after loading (three, or
+// 0 for a checkpoint of more than four times the scene's spheres, which is loaded only); throws what the
+// checkpoint and the steps throw.
+int checkpointSteps(const std::uint8_t* data, std::size_t size);
 
 // A valid checkpoint of that shear cell after `steps` steps, without its checksum: the seed input.
 std::string checkpointSeed(int steps);

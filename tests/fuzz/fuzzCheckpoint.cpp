@@ -25,6 +25,10 @@ const char* const checkpointScene =
     "time { endTime 0.01; writeInterval 0.005; deltaT auto; scheme rk4; }\n"
     "physics { drag on; contacts on; walls on; periodic on; }\n";
 
+// Steps taken after a successful load, for checkpoints of up to stepSphereLimit times the scene's spheres.
+constexpr int stepsAfterLoad = 3;
+constexpr std::size_t stepSphereLimit = 4;
+
 dem::SceneParams scene() { return dem::parseScene(foam::Dictionary::parse(checkpointScene, "/nonexistent-fuzz-dir/constant/fiberCloudProperties")); }
 
 } // namespace
@@ -49,21 +53,33 @@ std::string checkpointSeed(int steps)
     return bytes.substr(0, bytes.size() - sizeof(std::uint64_t)); // without its checksum
 }
 
-int checkpoint(const std::uint8_t* data, std::size_t size)
+int checkpointSteps(const std::uint8_t* data, std::size_t size)
 {
     // The input is a checkpoint without its checksum; the checksum is appended here, so every input gets
     // past it (a bypass that needs no change of the reader) and the fuzzer explores what follows.
     std::string bytes(reinterpret_cast<const char*>(data), size);
     const std::uint64_t sum = dem::checkpointChecksum(bytes.data(), bytes.size());
     bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+    const dem::StateReader in("/nonexistent-fuzz-dir/dem/checkpoint", std::move(bytes));
+    static const dem::SceneParams parsed = scene(); // parsed once: the fuzzer's time goes to the checkpoint
+    dem::Engine engine(parsed);
+    const std::size_t sceneSpheres = engine.store().spheres.size();
+    engine.loadState(in);
+    // A few steps only, and only for checkpoints of at most a few times the scene's spheres (a checkpoint
+    // may hold inserted fibers, but a large one would cost seconds per input: libFuzzer's -timeout).
+    if (engine.store().spheres.size() > stepSphereLimit * sceneSpheres) return 0;
+    for (int k = 0; k < stepsAfterLoad; ++k) engine.step();
+    return stepsAfterLoad;
+}
+
+int checkpoint(const std::uint8_t* data, std::size_t size)
+{
+    // A checkpoint that loads must leave an engine that steps, or stops with a numerical error naming the
+    // fiber (non-finite or runaway state).
     try {
-        const dem::StateReader in("/nonexistent-fuzz-dir/dem/checkpoint", std::move(bytes));
-        dem::Engine engine(scene());
-        engine.loadState(in);
-        // Not stepped: Engine::loadState does not check that the arrays it loads fit together (e.g. a
-        // neighbour list naming spheres that do not exist), and a step after such a load reads out of
-        // bounds (tests/fuzz/RESULTS.md, "checkpoint"). Stepping belongs here once it does.
+        checkpointSteps(data, size);
     } catch (const InputError&) {
+    } catch (const dem::NumericalError&) {
     }
     return 0;
 }

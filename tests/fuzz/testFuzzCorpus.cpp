@@ -35,3 +35,16 @@ TEST_CASE("saved fuzz inputs are handled without crashing", "[fuzz][regression]"
         CHECK(n > 0);
     }
 }
+
+TEST_CASE("the checkpoint harness's seeds load and step", "[fuzz]")
+{
+    // Seeds of another checkpoint layout would be refused at once and leave the harness fuzzing only
+    // the refusal (regenerate them with makeCheckpointSeed when the layout changes on purpose).
+    for (const char* name : {"seed-step0", "seed-step5"}) {
+        INFO(name);
+        const std::string bytes = fnz::test::readText(fnz::test::sourceDir() / "tests/fuzz/corpus/checkpoint" / name);
+        int steps = -1;
+        REQUIRE_NOTHROW(steps = fnz::fuzz::checkpointSteps(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
+        CHECK(steps == 3);
+    }
+}
