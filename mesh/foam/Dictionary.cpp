@@ -171,7 +171,12 @@ private:
         if (depth_ >= maxIncludeDepth)
             tok_.fail(t.line, "#include nested more than " + std::to_string(maxIncludeDepth) + " levels (recursive include?)");
         fs::path path = dir_ / std::string(name.text);
-        auto found = findFoamFile(path);
+        std::optional<fs::path> found;
+        try {
+            found = findFoamFile(path);
+        } catch (const InputError& e) {
+            tok_.fail(t.line, std::string(t.text) + ": " + e.what()); // the including file and line first
+        }
         if (!found) {
             if (optional) return;
             tok_.fail(t.line, "#include: file '" + path.string() + "' not found");

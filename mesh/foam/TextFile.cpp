@@ -23,12 +23,27 @@ namespace fnz::foam {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// Whether `path` is a regular file; a missing file is not one, a path that cannot be looked up (a name
+// too long, a directory on the way without search permission, a symlink loop) is refused naming it.
+bool regularFile(const fs::path& path)
+{
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (status.type() == fs::file_type::not_found) return false;
+    if (ec) throw InputError(locate(path.string(), 0, "cannot look up the file: " + ec.message()));
+    return fs::is_regular_file(status);
+}
+
+} // namespace
+
 std::optional<fs::path> findFoamFile(const fs::path& path)
 {
-    if (fs::is_regular_file(path)) return path;
+    if (regularFile(path)) return path;
     fs::path gz = path;
     gz += ".gz";
-    if (fs::is_regular_file(gz)) return gz;
+    if (regularFile(gz)) return gz;
     return std::nullopt;
 }
 

@@ -7,7 +7,8 @@
 
 namespace fnz::foam {
 
-// Path of `path` or of `path.gz`, whichever exists (plain file first); nullopt if neither does.
+// Path of `path` or of `path.gz`, whichever exists (plain file first); nullopt if neither does. Throws
+// InputError naming the path if it cannot be looked up (a file name too long, no search permission).
 std::optional<std::filesystem::path> findFoamFile(const std::filesystem::path& path);
 
 // Whole content of a file (gzip-compressed files are inflated). Throws InputError naming the

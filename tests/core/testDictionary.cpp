@@ -112,6 +112,26 @@ TEST_CASE("variables expand through enclosing scopes and #include reads relative
     CHECK_THROWS_WITH(Dictionary::read(dir / "nothere"), Contains("nothere") && Contains("not found"));
 }
 
+TEST_CASE("an #include of a path that cannot be looked up is refused naming the line and the path", "[core][dictionary]")
+{
+    // Found by the libFuzzer scene harness: a file name longer than NAME_MAX (255 bytes on Linux) made
+    // std::filesystem throw filesystem_error out of the parser instead of an InputError.
+    fnz::test::TempDir dir("dict-include-long");
+    const std::string name(300, 'x');
+    for (const char* directive : {"#include", "#includeIfPresent"}) {
+        INFO(directive);
+        fnz::test::writeText(dir / "main", "a 1;\n" + std::string(directive) + " \"" + name + "\"\n");
+        CHECK_THROWS_WITH(Dictionary::read(dir / "main"), Contains((dir / "main").string() + ":2: " + directive + ": ") &&
+                                                            Contains((dir / name).string()) &&
+                                                            Contains("cannot look up the file: File name too long"));
+    }
+    CHECK_THROWS_AS(Dictionary::read(dir / name), fnz::InputError);
+    CHECK_THROWS_WITH(Dictionary::read(dir / name), Contains((dir / name).string() + ": cannot look up the file"));
+    // A name that fits NAME_MAX with its ".gz" (252 + 3 bytes) is merely missing.
+    fnz::test::writeText(dir / "main", "a 1;\n#include \"" + std::string(252, 'x') + "\"\n");
+    CHECK_THROWS_WITH(Dictionary::read(dir / "main"), Contains(":2: #include: file '") && Contains("' not found"));
+}
+
 TEST_CASE("written dictionaries read back, by us and by OpenFOAM's foamDictionary", "[core][dictionary][openfoam]")
 {
     DictWriter w("testDict", "constant");
