@@ -185,7 +185,7 @@ void HertzMindlinLaw::computeLoads(const ContactCandidates& c, const ContactInpu
     const PairList& pl = c.pairs();
     const std::size_t P = c.pairCount();
     const std::span<const Vector3d> x = in.x, v = in.v, omega = in.omega;
-    const std::span<const double> radius = in.radius, mass = in.mass;
+    const std::span<const double> radius = in.radius;
     const double dt = in.dt;
     for (auto* a : {&force_, &torqueI_, &torqueJ_}) a->assign(P, Vector3d::Zero());
     fresh_.assign(P, 0);
