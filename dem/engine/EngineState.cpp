@@ -178,6 +178,13 @@ void Engine::loadState(const StateReader& in)
         if (f.firstSphere[n] < 0 || f.sphereCount[n] <= 0 || static_cast<std::size_t>(f.firstSphere[n] + f.sphereCount[n]) > ns ||
             f.firstBond[n] < 0 || f.bondCount[n] < 0 || static_cast<std::size_t>(f.firstBond[n] + f.bondCount[n]) > nb)
             in.fail("fiber " + std::to_string(n) + " refers to spheres or bonds beyond those stored");
+    // Every fiber is the scene's template (addFiber): its rings of spheres too (the observables divide by them).
+    for (std::size_t n = 0; n < nf; ++n)
+        if (f.spheresPerRing[n] != template_.spheresPerRing ||
+            f.sphereCount[n] != static_cast<int>(template_.offsets.size()))
+            in.fail("fiber " + std::to_string(n) + " has " + std::to_string(f.sphereCount[n]) + " spheres in rings of " +
+                    std::to_string(f.spheresPerRing[n]) + ", the scene's fibers " + std::to_string(template_.offsets.size()) +
+                    " in rings of " + std::to_string(template_.spheresPerRing));
     for (std::size_t k = 0; k < ns; ++k)
         if (sp.fiber[k] < 0 || static_cast<std::size_t>(sp.fiber[k]) >= nf) in.fail("sphere " + std::to_string(k) + " has no fiber");
     for (std::size_t m = 0; m < nb; ++m)
