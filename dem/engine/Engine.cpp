@@ -272,17 +272,15 @@ void Engine::trackAffineMotion()
 
 ContactInputs Engine::contactInputs() const
 {
-    // Velocities of the last step: the store's for every scheme that keeps them, the step's mean motion
-    // for rigid inertialess fibers (whose store velocities are refreshed for output only).
+    // Velocities of the last step (stepVelocities, stepSpins).
     const SphereArrays& s = store_.spheres;
-    const bool meanMotion = scene_.fibers.model == FiberModel::rigid && !scene_.fibers.inertia;
     ContactInputs in;
     in.x = s.x;
     in.radius = s.radius;
     in.fiber = s.fiber;
     in.fiberId = store_.fibers.id;
-    in.v = meanMotion ? stepV_ : s.v;
-    in.omega = meanMotion ? stepOmega_ : s.omega;
+    in.v = stepVelocities();
+    in.omega = stepSpins();
     in.mass = contactMass_;
     if (scene_.fibers.model == FiberModel::rigid && scene_.fibers.inertia) {
         // The fibers' inverse inertia about their centroids, for the effective mass at each contact point.
@@ -332,9 +330,8 @@ void Engine::tallyWallLoads()
     const std::vector<int>& sphere = candidates_->wallSphere();
     const mesh::WallSurface& wall = scene_.flow.foam()->wall();
     const SphereArrays& s = store_.spheres;
-    const bool meanMotion = scene_.fibers.model == FiberModel::rigid && !scene_.fibers.inertia;
     const std::vector<Vector3d>& velocity = stepVelocities();
-    const std::vector<Vector3d>& spin = meanMotion ? stepOmega_ : s.omega;
+    const std::vector<Vector3d>& spin = stepSpins();
     const double dt = plan_.deltaT;
     // The wall's plane where the law evaluated the contact: at the start of the step (the explicit elastic
     // update does not keep those positions: its end positions, a step of motion away).
@@ -394,12 +391,15 @@ bool Engine::explicitElastic() const
            (scene_.time.scheme == TimeScheme::euler || scene_.time.scheme == TimeScheme::exponential);
 }
 
-const std::vector<Vector3d>& Engine::stepVelocities() const
+bool Engine::meanMotion() const
 {
     // Rigid inertialess fibers keep the store's velocities for output only; the step's mean motion is stepV_.
-    const bool meanMotion = scene_.fibers.model == FiberModel::rigid && !scene_.fibers.inertia;
-    return meanMotion ? stepV_ : store_.spheres.v;
+    return scene_.fibers.model == FiberModel::rigid && !scene_.fibers.inertia;
 }
+
+const std::vector<Vector3d>& Engine::stepVelocities() const { return meanMotion() ? stepV_ : store_.spheres.v; }
+
+const std::vector<Vector3d>& Engine::stepSpins() const { return meanMotion() ? stepOmega_ : store_.spheres.omega; }
 
 void Engine::sphereDrag(std::size_t k, const Vector3d& slip)
 {
@@ -831,7 +831,7 @@ void Engine::stepRigidInertial(bool midpoint)
 
 void Engine::updateVelocities()
 {
-    if (scene_.fibers.model != FiberModel::rigid || scene_.fibers.inertia) return;
+    if (!meanMotion()) return;
     SphereArrays& s = store_.spheres;
     FiberArrays& f = store_.fibers;
     sampleFlow(scene_.flow, time_, s.x, u_, omegaF_, hint_);

@@ -168,8 +168,11 @@ private:
     // Sp_ and Cr_ of sphere k for slip velocity `slip`, at the local viscosity (fluid/viscosity transportModel:
     // at shearRate_[k]).
     void sphereDrag(std::size_t k, const Eigen::Vector3d& slip);
-    // The velocities the spheres moved with over the last step (see contactInputs).
+    // The velocities and spins the spheres moved with over the last step: the store's, or for rigid
+    // inertialess fibers (meanMotion: their store velocities are refreshed for output only) the step's mean.
+    bool meanMotion() const;
     const std::vector<Eigen::Vector3d>& stepVelocities() const;
+    const std::vector<Eigen::Vector3d>& stepSpins() const;
     void wrapPeriodic();
     void contactLoads();
     ContactInputs contactInputs() const;

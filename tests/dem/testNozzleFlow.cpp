@@ -15,6 +15,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <numbers>
 #include <sstream>
@@ -276,20 +277,26 @@ TEST_CASE("fiber-wall loads per wall face: a fiber pressed on the pipe wall and 
         (wt.points[tri[1]] - wt.points[tri[0]]).cross(wt.points[tri[2]] - wt.points[tri[0]]).normalized();
     const double d = 8e-6, a = 0.5 * d, F = 1e-3;
     const Vector3d start = centre(pick) - outward * (a * 1.01);
-    for (const std::string law : {"hard", "hertzMindlin"}) {
+    auto sum = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); };
+    // The fiber on the facet, run to endTime with `contacts` (the contacts sub-dictionary's entries), pushed by F.
+    auto pressedFiber = [&](double endTime, const std::string& contacts) {
         std::ostringstream s;
         s.precision(17);
         s << "flow { type foam; }\nfluid { mu 1000; rho 0; }\n"
           << "fibers { model rigid; layout chain; rings 2; ringSpacing " << d << "; sphereDiameter " << d << "; centre ("
           << start.x() << " " << start.y() << " " << start.z() << "); direction (0 0 1); }\n"
-          << "time { endTime 0.02; writeInterval 0.02; deltaT auto; scheme midpoint; maxStrainPerStep 0.01; }\n"
-          << "physics { contacts off; walls on; }\ncontacts { model " << law << "; friction 0; "
-          << (law == "hard" ? "" : "youngsModulus 1e11; ") << "}\n";
+          << "time { endTime " << endTime << "; writeInterval " << endTime
+          << "; deltaT auto; scheme midpoint; maxStrainPerStep 0.01; }\n"
+          << "physics { contacts off; walls on; }\ncontacts { " << contacts << " }\n";
         writeScene(dir, s.str());
-        fnz::dem::Engine engine(fnz::dem::readScene(dir));
-        for (auto& f : engine.externalForce()) f = F * outward;
+        auto engine = std::make_unique<fnz::dem::Engine>(fnz::dem::readScene(dir));
+        for (auto& f : engine->externalForce()) f = F * outward;
+        return engine;
+    };
+    for (const std::string law : {"hard", "hertzMindlin"}) {
+        const auto run = pressedFiber(0.02, "model " + law + "; friction 0;" + (law == "hard" ? "" : " youngsModulus 1e11;"));
+        fnz::dem::Engine& engine = *run;
         const long settle = engine.plan().steps / 4;
-        auto sum = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); };
         double normal0 = 0.0, tangential0 = 0.0, wear0 = 0.0, time0 = 0.0, z0 = 0.0, t0 = 0.0;
         while (engine.stepIndex() < engine.plan().steps) {
             if (engine.stepIndex() == settle) {
@@ -319,19 +326,10 @@ TEST_CASE("fiber-wall loads per wall face: a fiber pressed on the pipe wall and 
     // of mu F), is what the wall holds: the net tangential force on the wall. (The summed magnitudes are
     // larger: the shear's torque on the fiber is held by a couple of opposite tangential loads.) It creeps
     // by the solver's tolerance, no more.
-    std::ostringstream s;
-    s.precision(17);
-    s << "flow { type foam; }\nfluid { mu 1000; rho 0; }\n"
-      << "fibers { model rigid; layout chain; rings 2; ringSpacing " << d << "; sphereDiameter " << d << "; centre ("
-      << start.x() << " " << start.y() << " " << start.z() << "); direction (0 0 1); }\n"
-      << "time { endTime 0.005; writeInterval 0.005; deltaT auto; scheme midpoint; maxStrainPerStep 0.01; }\n"
-      << "physics { contacts off; walls on; }\ncontacts { model hard; friction 0.5; }\n";
-    writeScene(dir, s.str());
-    fnz::dem::Engine engine(fnz::dem::readScene(dir));
-    for (auto& f : engine.externalForce()) f = F * outward;
+    const auto stuck = pressedFiber(0.005, "model hard; friction 0.5;");
+    fnz::dem::Engine& engine = *stuck;
     for (int n = 0; n < 5; ++n) engine.step();
     const fnz::dem::WallLoadTally& w0 = engine.wallLoads();
-    auto sum = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); };
     const double tangential0 = sum(w0.tangentialImpulse), wear0 = sum(w0.wear), t0 = engine.time();
     const std::vector<Vector3d> w0Impulse = w0.impulse;
     const Vector3d x0 = engine.store().fibers.centroid[0];
