@@ -153,9 +153,12 @@ void Engine::loadState(const StateReader& in)
     sameLength(perSphere, ns, "per-sphere");
     sameLength(lengthsOf(f), nf, "per-fiber");
     sameLength(lengthsOf(b), nb, "per-bond");
+    // Ranges [first, first + count) inside [0, size), summed without int overflow.
+    const auto inside = [](int first, int count, std::size_t size) {
+        return first >= 0 && count >= 0 && static_cast<std::size_t>(first) + static_cast<std::size_t>(count) <= size;
+    };
     for (std::size_t n = 0; n < nf; ++n)
-        if (f.firstSphere[n] < 0 || f.sphereCount[n] <= 0 || static_cast<std::size_t>(f.firstSphere[n] + f.sphereCount[n]) > ns ||
-            f.firstBond[n] < 0 || f.bondCount[n] < 0 || static_cast<std::size_t>(f.firstBond[n] + f.bondCount[n]) > nb)
+        if (f.sphereCount[n] <= 0 || !inside(f.firstSphere[n], f.sphereCount[n], ns) || !inside(f.firstBond[n], f.bondCount[n], nb))
             in.fail("fiber " + std::to_string(n) + " refers to spheres or bonds beyond those stored");
     for (std::size_t k = 0; k < ns; ++k)
         if (sp.fiber[k] < 0 || static_cast<std::size_t>(sp.fiber[k]) >= nf) in.fail("sphere " + std::to_string(k) + " has no fiber");

@@ -127,10 +127,10 @@ void runInterrupted(const fs::path& c, const std::vector<long>& stops, std::ostr
     dem::runCase(c, log, dem::RunOptions{});
 }
 
-// A saved checkpoint with value `index` (of `width` doubles each) of entry `name` replaced, its checksum
-// recomputed: the layout of dem/engine/StateArchive.cpp (magic; blocks of u32 name length, name, u64
-// element size, u64 count, bytes; FNV-1a 64 of everything before it), decoded here independently.
-std::string patchedCheckpoint(const std::string& file, const std::string& name, std::size_t index, double value)
+// A saved checkpoint with value `index` (counted in values of type T) of entry `name` replaced, its
+// checksum recomputed: the layout of dem/engine/StateArchive.cpp (magic; blocks of u32 name length, name,
+// u64 element size, u64 count, bytes; FNV-1a 64 of everything before it), decoded here independently.
+template <class T> std::string patchedCheckpoint(const std::string& file, const std::string& name, std::size_t index, T value)
 {
     std::string bytes = readText(file);
     const std::size_t end = bytes.size() - 8;
@@ -143,8 +143,8 @@ std::string patchedCheckpoint(const std::string& file, const std::string& name, 
         std::memcpy(&count, bytes.data() + at + 12 + length, 8);
         at += 20 + length;
         if (blockName == name) {
-            REQUIRE((index + 1) * sizeof(double) <= elementSize * count);
-            std::memcpy(bytes.data() + at + index * sizeof(double), &value, sizeof value);
+            REQUIRE((index + 1) * sizeof(T) <= elementSize * count);
+            std::memcpy(bytes.data() + at + index * sizeof(T), &value, sizeof value);
             std::uint64_t h = 0xcbf29ce484222325ull;
             for (std::size_t k = 0; k < end; ++k) h = (h ^ static_cast<unsigned char>(bytes[k])) * 0x100000001b3ull;
             std::memcpy(bytes.data() + end, &h, 8);
@@ -380,6 +380,11 @@ TEST_CASE("checkpoints with values a step cannot use are refused naming the sphe
     refused("engine/fiber/centroid", 2, nan, "fiber 0 has a non-finite centroid");
     refused("engine/sphere/radius", 2, 1.5 * radius, "sphere 2 has radius");
     refused("engine/sphere/mass", 0, 0.0, "the scene's fibers are made of spheres of");
+    // A fiber's first sphere near INT_MAX: its range's end is not summed in int (signed overflow).
+    dem::Engine resumed(scene);
+    CHECK_THROWS_WITH(resumed.loadState(dem::StateReader(ck, patchedCheckpoint(ck, "engine/fiber/firstSphere", 0,
+                                                                                std::numeric_limits<int>::max() - 10))),
+                      Contains("fiber 0 refers to spheres or bonds beyond those stored"));
 }
 
 TEST_CASE("an interrupted nozzle run with inflow continues with the same exits and balance", "[dem][foam][restart]")
