@@ -160,6 +160,15 @@ void Engine::loadState(const StateReader& in)
     for (std::size_t n = 0; n < nf; ++n)
         if (f.sphereCount[n] <= 0 || !inside(f.firstSphere[n], f.sphereCount[n], ns) || !inside(f.firstBond[n], f.bondCount[n], nb))
             in.fail("fiber " + std::to_string(n) + " refers to spheres or bonds beyond those stored");
+    // Every fiber is made of the scene's fiber (addFiber); removal and breakage keep the counts.
+    const int templateSpheres = static_cast<int>(template_.offsets.size()), templateBonds = static_cast<int>(template_.bonds.size());
+    for (std::size_t n = 0; n < nf; ++n)
+        if (f.sphereCount[n] != templateSpheres || f.spheresPerRing[n] != template_.spheresPerRing || f.bondCount[n] != templateBonds)
+            in.fail("fiber " + std::to_string(n) + " has " + std::to_string(f.sphereCount[n]) + " spheres in rings of " +
+                    std::to_string(f.spheresPerRing[n]) + " and " + std::to_string(f.bondCount[n]) + " bonds, the scene's fibers " +
+                    std::to_string(templateSpheres) + " in rings of " + std::to_string(template_.spheresPerRing) + " and " +
+                    std::to_string(templateBonds));
+    if (nf > 0 && b.truss != template_.truss) in.fail("entry 'engine/bond/truss' does not match the scene's bond type");
     for (std::size_t k = 0; k < ns; ++k)
         if (sp.fiber[k] < 0 || static_cast<std::size_t>(sp.fiber[k]) >= nf) in.fail("sphere " + std::to_string(k) + " has no fiber");
     for (std::size_t m = 0; m < nb; ++m)

@@ -385,6 +385,20 @@ TEST_CASE("checkpoints with values a step cannot use are refused naming the sphe
     CHECK_THROWS_WITH(resumed.loadState(dem::StateReader(ck, patchedCheckpoint(ck, "engine/fiber/firstSphere", 0,
                                                                                 std::numeric_limits<int>::max() - 10))),
                       Contains("fiber 0 refers to spheres or bonds beyond those stored"));
+    // Fibers other than the scene's (found by the fuzz harness: rings of 0 spheres divided by zero in the
+    // fiber observables of the first step).
+    const auto refusedFiber = [&](const std::string& name, int value) {
+        INFO(name << "[1] = " << value);
+        dem::Engine other(scene);
+        CHECK_THROWS_WITH(other.loadState(dem::StateReader(ck, patchedCheckpoint(ck, name, 1, value))),
+                          Contains(ck.string()) && Contains("fiber 1 has ") && Contains(", the scene's fibers "));
+    };
+    const dem::Engine fresh(scene);
+    const dem::FiberArrays& fibers = fresh.store().fibers;
+    REQUIRE(fibers.size() >= 2);
+    refusedFiber("engine/fiber/spheresPerRing", 0);
+    refusedFiber("engine/fiber/spheresPerRing", fibers.spheresPerRing[1] + 1);
+    refusedFiber("engine/fiber/sphereCount", fibers.sphereCount[1] - 1);
 }
 
 TEST_CASE("an interrupted nozzle run with inflow continues with the same exits and balance", "[dem][foam][restart]")
