@@ -399,6 +399,10 @@ TEST_CASE("checkpoints with values a step cannot use are refused naming the sphe
     refusedFiber("engine/fiber/spheresPerRing", 0);
     refusedFiber("engine/fiber/spheresPerRing", fibers.spheresPerRing[1] + 1);
     refusedFiber("engine/fiber/sphereCount", fibers.sphereCount[1] - 1);
+    REQUIRE_FALSE(fresh.store().bonds.truss);
+    dem::Engine truss(scene);
+    CHECK_THROWS_WITH(truss.loadState(dem::StateReader(ck, patchedCheckpoint(ck, "engine/bond/truss", 0, true))),
+                      Contains("entry 'engine/bond/truss' does not match the scene's bond type"));
 }
 
 TEST_CASE("an interrupted nozzle run with inflow continues with the same exits and balance", "[dem][foam][restart]")
