@@ -174,17 +174,22 @@ void Engine::loadState(const StateReader& in)
     sameLength(perSphere, ns, "per-sphere");
     sameLength(lengthsOf(f), nf, "per-fiber");
     sameLength(lengthsOf(b), nb, "per-bond");
+    // Ranges [first, first + count) inside [0, size), summed without int overflow.
+    const auto inside = [](int first, int count, std::size_t size) {
+        return first >= 0 && count >= 0 && static_cast<std::size_t>(first) + static_cast<std::size_t>(count) <= size;
+    };
     for (std::size_t n = 0; n < nf; ++n)
-        if (f.firstSphere[n] < 0 || f.sphereCount[n] <= 0 || static_cast<std::size_t>(f.firstSphere[n] + f.sphereCount[n]) > ns ||
-            f.firstBond[n] < 0 || f.bondCount[n] < 0 || static_cast<std::size_t>(f.firstBond[n] + f.bondCount[n]) > nb)
+        if (f.sphereCount[n] <= 0 || !inside(f.firstSphere[n], f.sphereCount[n], ns) || !inside(f.firstBond[n], f.bondCount[n], nb))
             in.fail("fiber " + std::to_string(n) + " refers to spheres or bonds beyond those stored");
-    // Every fiber is the scene's template (addFiber): its rings of spheres too (the observables divide by them).
+    // Every fiber is made of the scene's fiber (addFiber); removal and breakage keep the counts.
+    const int templateSpheres = static_cast<int>(template_.offsets.size()), templateBonds = static_cast<int>(template_.bonds.size());
     for (std::size_t n = 0; n < nf; ++n)
-        if (f.spheresPerRing[n] != template_.spheresPerRing ||
-            f.sphereCount[n] != static_cast<int>(template_.offsets.size()))
+        if (f.sphereCount[n] != templateSpheres || f.spheresPerRing[n] != template_.spheresPerRing || f.bondCount[n] != templateBonds)
             in.fail("fiber " + std::to_string(n) + " has " + std::to_string(f.sphereCount[n]) + " spheres in rings of " +
-                    std::to_string(f.spheresPerRing[n]) + ", the scene's fibers " + std::to_string(template_.offsets.size()) +
-                    " in rings of " + std::to_string(template_.spheresPerRing));
+                    std::to_string(f.spheresPerRing[n]) + " and " + std::to_string(f.bondCount[n]) + " bonds, the scene's fibers " +
+                    std::to_string(templateSpheres) + " in rings of " + std::to_string(template_.spheresPerRing) + " and " +
+                    std::to_string(templateBonds));
+    if (nf > 0 && b.truss != template_.truss) in.fail("entry 'engine/bond/truss' does not match the scene's bond type");
     for (std::size_t k = 0; k < ns; ++k)
         if (sp.fiber[k] < 0 || static_cast<std::size_t>(sp.fiber[k]) >= nf) in.fail("sphere " + std::to_string(k) + " has no fiber");
     for (std::size_t m = 0; m < nb; ++m)
