@@ -223,6 +223,9 @@ RunSummary runCase(const fs::path& caseDir, std::ostream& log, const RunOptions&
 {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
+    // A signal from here on (start-up included: reading the mesh, seeding) ends the run after its first
+    // step; one that came before this run (an earlier run in the same process) does not.
+    interruptSignal = 0;
     const SceneParams scene = readScene(caseDir);
     const fs::path out = caseDir / "dem";
     const fs::path checkpoint = checkpointFile(caseDir);
@@ -356,7 +359,6 @@ RunSummary runCase(const fs::path& caseDir, std::ostream& log, const RunOptions&
         lastCheckpoint = Clock::now();
     };
     if (first == 0) writeFrame();
-    interruptSignal = 0;
     auto lastReport = Clock::now();
     ProgressRate rate;
     rate.add(std::chrono::duration<double>(lastReport - start).count(), first);
