@@ -147,6 +147,7 @@ std::string runSummaryText(const Engine& engine, const RunSummary& sum, const Ru
         share("contact loads", ph.loads);
         share("motion", ph.motion);
         share("bookkeeping", ph.bookkeeping);
+        if (ph.boundary > 0.0) share("inflow+outflow", ph.boundary);
         const long steps = sum.steps - sum.firstStep;
         if (steps > 0 && spheres > 0.0)
             s << "; " << std::setprecision(3) << 1e9 * ph.total() / (static_cast<double>(steps) * spheres)
@@ -162,7 +163,9 @@ std::string runSummaryText(const Engine& engine, const RunSummary& sum, const Ru
     }
     if (scene.physics.contacts || scene.physics.walls) {
         const ContactStats& c = engine.contactStats();
-        s << "fiberDEM: contacts: " << c.neighborBuilds << " neighbour-list builds, " << c.touchingPairs
+        s << "fiberDEM: contacts: " << c.neighborBuilds << " neighbour-list builds";
+        if (c.neighborAdditions > 0) s << " (and " << c.neighborAdditions << " additions of entering fibers)";
+        s << ", " << c.touchingPairs
           << " touching sphere pairs and " << c.wallContacts << " wall contacts at the end, largest overlap "
           << c.largestOverlap / scene.fibers.layout.sphereDiameter << " sphere diameters (limit contacts/maxOverlap "
           << scene.contacts.maxOverlap << ")\n";

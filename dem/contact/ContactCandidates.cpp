@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numeric>
 
 namespace fnz::dem {
 
@@ -144,23 +145,37 @@ void ContactCandidates::advanceAffine(std::span<const Vector3d> u, double shearR
 }
 
 bool ContactCandidates::staleAfter(std::span<const Vector3d> x, std::span<const Vector3d> move,
-                                   std::span<const Vector3d> flowMove, double strainStep) const
+                                   std::span<const Vector3d> flowMove, double strainStep)
 {
     if (x.size() != xBuild_.size() || xBuild_.empty()) return true;
     const bool moving = !move.empty();
     const bool mesh = meshWall_ != nullptr;
-    constexpr double wallBudgetSpent = std::numeric_limits<double>::infinity();
-    // The largest squared non-affine displacement, or infinity where a sphere spent its mesh-wall budget.
+    // A sphere that is no mesh-wall candidate and has moved its budget (distance - radius - skin/2 at its last
+    // query) may have come near the wall: its distance is queried again there. Still at least a skin away,
+    // it stays no candidate with a new budget (distance is 1-Lipschitz in position, so the test holds from
+    // any query point); nearer, the lists are stale. Spheres gliding along the wall (the capillary) thus
+    // cost a query, not a rebuild.
+    const auto at = [&](std::size_t k) { return moving ? Vector3d(x[k] + move[k]) : x[k]; };
+    const auto budgetSpent = [&](std::size_t k) {
+        const double budget = wallQueryD_[k] - radius_[k] - 0.5 * skin_;
+        return budget <= 0.0 || (at(k) - wallQueryX_[k]).squaredNorm() >= budget * budget;
+    };
+    if (mesh) {
+        const double nearWall = parallelMax(x.size(), serialSpheres, 0.0, [&](std::size_t k) {
+            if (nearMesh_[k] || !budgetSpent(k)) return 0.0;
+            double distance = 0.0;
+            meshWallPlane(at(k), distance);
+            wallQueryX_[k] = at(k);
+            wallQueryD_[k] = std::max(distance, 0.0);
+            return distance - radius_[k] < skin_ ? 1.0 : 0.0;
+        });
+        if (nearWall > 0.0) return true;
+    }
+    // The largest squared non-affine displacement.
     const double e2 = parallelMax(x.size(), serialSpheres, 0.0, [&](std::size_t k) {
-        const Vector3d at = moving ? Vector3d(x[k] + move[k]) : x[k];
-        if (mesh && !nearMesh_[k]) {
-            const double budget = wallQueryD_[k] - radius_[k] - 0.5 * skin_;
-            if (budget <= 0.0 || (at - wallQueryX_[k]).squaredNorm() >= budget * budget) return wallBudgetSpent;
-        }
         const Vector3d affine = moving && !flowMove.empty() ? Vector3d(affine_[k] + flowMove[k]) : affine_[k];
-        return (at - xBuild_[k] - affine).squaredNorm();
+        return (at(k) - xBuild_[k] - affine).squaredNorm();
     });
-    if (e2 == wallBudgetSpent) return true;
     const double e = std::sqrt(e2), g = strain_ + strainStep;
     if (shearExact_) return 2.0 * e + g * (2.0 * aMax_ + 4.0 * e) > skin_;
     return g >= 1.0 || 2.0 * e + g * (2.0 * aMax_ + 4.0 * e) / (1.0 - g) > skin_;
@@ -181,13 +196,22 @@ void ContactCandidates::rebuild(std::span<const Vector3d> x, std::span<const dou
     radius_.assign(radius.begin(), radius.end());
     strain_ = 0.0;
     aMax_ = radius.empty() ? 0.0 : *std::max_element(radius.begin(), radius.end());
-    const std::size_t n = x.size();
     if (contacts_) list_.build(x, radius, fiber, skin_, ring);
 
     // Sphere-wall candidates: spheres within the skin of a wall.
     wallSphere_.clear();
     wallIndex_.clear();
-    wallStart_.assign(n + 1, 0);
+    wallReference_.clear();
+    wallStart_.assign(1, 0);
+    addWallCandidates(x, radius, walls, 0);
+}
+
+void ContactCandidates::addWallCandidates(std::span<const Vector3d> x, std::span<const double> radius,
+                                          std::span<const PlaneWall> walls, std::size_t first)
+{
+    // Spheres [first, n) in order after those listed: their wall candidates are appended.
+    const std::size_t n = x.size();
+    wallStart_.resize(n + 1, static_cast<int>(wallSphere_.size()));
     if (meshWall_) {
         wallQueryX_.resize(n, Vector3d::Zero());
         wallQueryD_.resize(n, -1.0);
@@ -204,17 +228,16 @@ void ContactCandidates::rebuild(std::span<const Vector3d> x, std::span<const dou
             wallQueryD_[k] = std::max(distance, 0.0);
             nearMesh_[k] = distance - radius[k] < skin_ ? 1 : 0;
         };
-        if (worthParallel(n, serialSpheres)) {
+        if (worthParallel(n - first, serialSpheres)) {
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 256) // the queries' cost varies with the distance to the wall
 #endif
-            for (std::size_t k = 0; k < n; ++k) query(k);
+            for (std::size_t k = first; k < n; ++k) query(k);
         } else {
-            for (std::size_t k = 0; k < n; ++k) query(k);
+            for (std::size_t k = first; k < n; ++k) query(k);
         }
     }
-    wallReference_.clear();
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = first; k < n; ++k) {
         for (std::size_t w = 0; w < walls.size(); ++w)
             if (walls[w].overlap(x[k], radius[k]) > -skin_) {
                 wallSphere_.push_back(static_cast<int>(k));
@@ -234,13 +257,68 @@ void ContactCandidates::rebuild(std::span<const Vector3d> x, std::span<const dou
     }
 }
 
+void ContactCandidates::addSpheres(std::span<const Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
+                                   std::span<const PlaneWall> walls, std::span<const int> ring)
+{
+    // A pair of a new sphere k and a listed sphere j is judged at k's position and at j's reference
+    // position xBuild_j + affine_j (where j would be had it moved with the flow since the build): the
+    // staleness test bounds every pair's approach from such reference positions (the new sphere's being
+    // its own, with no affine or non-affine motion yet), so pairs farther apart than the cutoff there
+    // cannot touch before the test asks for a rebuild, as at a build. Strain since the build only
+    // over-counts the new pairs' (the test stays conservative).
+    const std::size_t first = xBuild_.size(), n = x.size();
+    if (!built() || first >= n) return;
+    for (std::size_t k = first; k < n; ++k) aMax_ = std::max(aMax_, radius[k]);
+    if (contacts_) {
+        std::vector<Vector3d> reference(x.begin(), x.end());
+        for (std::size_t j = 0; j < first; ++j) reference[j] = xBuild_[j] + affine_[j];
+        list_.addSpheres(reference, radius, fiber, first, ring);
+    }
+    xBuild_.insert(xBuild_.end(), x.begin() + static_cast<std::ptrdiff_t>(first), x.end());
+    affine_.resize(n, Vector3d::Zero());
+    radius_.insert(radius_.end(), radius.begin() + static_cast<std::ptrdiff_t>(first), radius.end());
+    addWallCandidates(x, radius, walls, first);
+}
+
 void ContactCandidates::remap(const std::vector<int>& oldToNew)
 {
-    xBuild_.clear(); // the next stale() asks for a rebuild
     const std::size_t n = remappedCount(oldToNew);
-    remapArray(wallQueryX_, oldToNew, n, Vector3d(Vector3d::Zero()));
-    remapArray(wallQueryD_, oldToNew, n, -1.0);
-    remapArray(nearMesh_, oldToNew, n, static_cast<unsigned char>(1));
+    // Removal keeps the order of the spheres that stay: their lists stay valid (a pair's approach is
+    // bounded from its two spheres' reference positions, whatever the others do), renumbered.
+    bool compaction = built() && oldToNew.size() == xBuild_.size();
+    for (std::size_t k = 0, next = 0; compaction && k < oldToNew.size(); ++k)
+        if (oldToNew[k] >= 0) compaction = static_cast<std::size_t>(oldToNew[k]) == next++;
+    if (!compaction) {
+        xBuild_.clear(); // reordered: the next stale() asks for a rebuild
+        remapArray(wallQueryX_, oldToNew, n, Vector3d(Vector3d::Zero()));
+        remapArray(wallQueryD_, oldToNew, n, -1.0);
+        remapArray(nearMesh_, oldToNew, n, static_cast<unsigned char>(1));
+        return;
+    }
+    if (contacts_) list_.removeSpheres(oldToNew, n);
+    remapArray(xBuild_, oldToNew, n, Vector3d(Vector3d::Zero()));
+    remapArray(affine_, oldToNew, n, Vector3d(Vector3d::Zero()));
+    remapArray(radius_, oldToNew, n, 0.0);
+    if (meshWall_) {
+        remapArray(wallQueryX_, oldToNew, n, Vector3d(Vector3d::Zero()));
+        remapArray(wallQueryD_, oldToNew, n, -1.0);
+        remapArray(nearMesh_, oldToNew, n, static_cast<unsigned char>(1));
+    }
+    std::size_t out = 0;
+    wallStart_.assign(n + 1, 0);
+    for (std::size_t w = 0; w < wallSphere_.size(); ++w) {
+        const int k = oldToNew[static_cast<std::size_t>(wallSphere_[w])];
+        if (k < 0) continue;
+        wallSphere_[out] = k;
+        wallIndex_[out] = wallIndex_[w];
+        wallReference_[out] = wallReference_[w];
+        ++out;
+        ++wallStart_[static_cast<std::size_t>(k) + 1];
+    }
+    wallSphere_.resize(out);
+    wallIndex_.resize(out);
+    wallReference_.resize(out);
+    std::partial_sum(wallStart_.begin(), wallStart_.end(), wallStart_.begin());
 }
 
 template <class Self, class IO> void ContactCandidates::stateFields(Self& self, const IO& io)

@@ -39,23 +39,32 @@ public:
     // changes by the non-affine motion only; a sampled field: the separation itself grows by at most
     // 1/(1 - g)); or when a sphere that was no mesh-wall candidate has moved (affine motion included)
     // within half the skin of the wall.
-    bool stale(std::span<const Eigen::Vector3d> x) const { return staleAfter(x, {}, {}, 0.0); }
+    // (Mesh wall: spheres that have moved their wall budget are queried again, see staleAfter.)
+    bool stale(std::span<const Eigen::Vector3d> x) { return staleAfter(x, {}, {}, 0.0); }
     // Whether the lists would be stale after the spheres moved on by `move` (per sphere, m), of which the
     // flow's own motion is `flowMove`, with shear strain `strain` (empty spans: no motion).
     bool staleAfter(std::span<const Eigen::Vector3d> x, std::span<const Eigen::Vector3d> move,
-                    std::span<const Eigen::Vector3d> flowMove, double strain) const;
+                    std::span<const Eigen::Vector3d> flowMove, double strain);
     // New lists at positions x, with the base skin or (skin > 0) a larger one until the next rebuild.
     // `ring`: each sphere's ring index along its fiber, for self-contact (setSelfContact; empty: none).
     void rebuild(std::span<const Eigen::Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
                  std::span<const PlaneWall> walls, double skin = 0.0, std::span<const int> ring = {});
+    // Spheres appended since the lists were built (fibers entering; indices xBuild.size() .. x.size()) join
+    // the lists without a rebuild: their pairs and wall candidates at their positions (the pairs judged
+    // against the listed spheres' reference positions, see the .cpp). Nothing if a rebuild is due.
+    void addSpheres(std::span<const Eigen::Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
+                    std::span<const PlaneWall> walls, std::span<const int> ring = {});
+    // Spheres the lists know (those appended since are not candidates until addSpheres or a rebuild).
+    std::size_t listedSpheres() const { return xBuild_.size(); }
     // Pairs of one fiber whose rings are at least `gap` apart are candidates too (0: none; elastic fibers).
     void setSelfContact(int gap) { list_.setSelfContact(gap); }
     // The skin that keeps lists built now valid over a step moving the spheres by at most `nonAffine` (m)
     // relative to the flow with shear strain `strain`; and the largest skin minimum images allow (m).
     double skinFor(double nonAffine, double strain) const;
     double largestSkin() const { return largestSkin_; }
-    // After spheres were removed or reordered (oldToNew[k]: new index of old sphere k, -1: gone): the
-    // per-sphere wall queries follow their spheres and the next stale() asks for a rebuild.
+    // After spheres were removed or reordered (oldToNew[k]: new index of old sphere k, -1: gone): removal
+    // that keeps the others' order drops the gone spheres' candidates and renumbers the rest (the lists stay
+    // valid); a reordering, or lists not built, leaves a rebuild due (the per-sphere wall queries follow).
     void remap(const std::vector<int>& oldToNew);
 
     const PairList& pairs() const { return list_.pairs(); }
@@ -86,6 +95,9 @@ public:
 
 private:
     template <class Self, class IO> static void stateFields(Self& self, const IO& io);
+    // Wall candidates of spheres [first, x.size()), appended (wallStart_ extended).
+    void addWallCandidates(std::span<const Eigen::Vector3d> x, std::span<const double> radius, std::span<const PlaneWall> walls,
+                           std::size_t first);
     // The mesh wall as a local plane at the closest point to x.
     PlaneWall meshWallPlane(const Eigen::Vector3d& x, double& distance) const;
     // The mesh wall's faces within `reach` of x, one plane per direction (closest first, at most 3), and the

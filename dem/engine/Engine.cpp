@@ -207,6 +207,7 @@ void Engine::updateNeighbors(bool wrap)
     // Periodic images and neighbour lists. Whole fibers are moved back into the box only when the lists
     // are rebuilt, so the pair images stay valid in between; the law carries its histories over.
     if (candidates_) {
+        listInsertedSpheres();
         if (candidates_->stale(store_.spheres.x)) {
             if (wrap) wrapPeriodic();
             rebuildCandidates();
@@ -216,20 +217,35 @@ void Engine::updateNeighbors(bool wrap)
     }
 }
 
+void Engine::updateRings()
+{
+    // Each sphere's ring along its fiber, for the self-contacts of bending fibers.
+    if (selfContactGap_ <= 0) return;
+    const FiberArrays& f = store_.fibers;
+    ring_.resize(store_.spheres.size());
+    for (std::size_t n = 0; n < f.size(); ++n)
+        for (int k = 0; k < f.sphereCount[n]; ++k)
+            ring_[static_cast<std::size_t>(f.firstSphere[n] + k)] = k / std::max(1, f.spheresPerRing[n]);
+}
+
 void Engine::rebuildCandidates(double skin)
 {
     law_->beforeRebuild(*candidates_);
-    if (selfContactGap_ > 0) {
-        // Each sphere's ring along its fiber, for the self-contacts of bending fibers.
-        const FiberArrays& f = store_.fibers;
-        ring_.resize(store_.spheres.size());
-        for (std::size_t n = 0; n < f.size(); ++n)
-            for (int k = 0; k < f.sphereCount[n]; ++k)
-                ring_[static_cast<std::size_t>(f.firstSphere[n] + k)] = k / std::max(1, f.spheresPerRing[n]);
-    }
+    updateRings();
     candidates_->rebuild(store_.spheres.x, store_.spheres.radius, store_.spheres.fiber, walls_, skin, ring_);
     law_->afterRebuild(*candidates_);
     ++contactStats_.neighborBuilds;
+}
+
+void Engine::listInsertedSpheres()
+{
+    // Fibers inserted since the lists were built join them without a rebuild; the law keeps its histories.
+    if (!candidates_ || !candidates_->built() || candidates_->listedSpheres() >= store_.spheres.size()) return;
+    law_->beforeRebuild(*candidates_);
+    updateRings();
+    candidates_->addSpheres(store_.spheres.x, store_.spheres.radius, store_.spheres.fiber, walls_, ring_);
+    law_->afterRebuild(*candidates_);
+    ++contactStats_.neighborAdditions;
 }
 
 void Engine::sampleFlowAndDrag(double t)
@@ -666,7 +682,10 @@ void Engine::removeFibers(const std::vector<int>& fibers)
     const std::size_t ns = store_.spheres.size();
     sphereFields(*this, [&](const char*, auto& v, const auto& fill) { remapArray(v, map, ns, fill); });
     if (law_) law_->remap(map, *candidates_);
-    if (candidates_) candidates_->remap(map);
+    if (candidates_) {
+        candidates_->remap(map);
+        if (candidates_->built()) law_->afterRebuild(*candidates_); // lists kept: the histories go back on them
+    }
     mobility_.resize(store_.fibers.size());
     fiberVelocity_.resize(store_.fibers.size());
 }

@@ -42,6 +42,7 @@ struct ImplicitStats {
 
 struct ContactStats {
     long neighborBuilds = 0;
+    long neighborAdditions = 0; // lists extended by the spheres of entering fibers instead of rebuilt
     double largestOverlap = 0.0; // m, over the run so far
     long touchingPairs = 0;      // sphere pairs in contact at the last step
     long wallContacts = 0;
@@ -58,7 +59,8 @@ struct PhaseTimes {
     double loads = 0.0;        // explicit contact laws' loads (constraint laws solve inside motion)
     double motion = 0.0;       // the scheme's update (with the constraint solve and bond loads)
     double bookkeeping = 0.0;  // wall tally, affine tracking, breakage, fiber observables, watchdog
-    double total() const { return neighbors + flow + loads + motion + bookkeeping; }
+    double boundary = 0.0;     // fibers leaving and entering the nozzle between steps (NozzleBoundary)
+    double total() const { return neighbors + flow + loads + motion + bookkeeping + boundary; }
 };
 
 // Per-fiber contact fields of the current state (one entry per fiber; empty without contacts and walls).
@@ -108,6 +110,7 @@ public:
     const ImplicitStats& stats() const { return stats_; }
     const ContactStats& contactStats() const { return contactStats_; }
     const PhaseTimes& phaseTimes() const { return phases_; }
+    void addBoundaryTime(double seconds) { phases_.boundary += seconds; }
     const SeedingResult& seeding() const { return seeding_; }
     const std::vector<PlaneWall>& walls() const { return walls_; }
     // Flow foam: spheres whose centre was outside the mesh (not below the outlet) at the start of the last
@@ -138,6 +141,9 @@ public:
     // keeps the order and ids of the others, their contact histories and integrator state. Returns the
     // new fiber's index.
     int insertFiber(const Eigen::Vector3d& centre, const Eigen::Quaterniond& attitude);
+    // The contact lists take in the spheres of fibers inserted since they were built (no rebuild; the
+    // next step does it otherwise). After a batch of insertions, before a checkpoint.
+    void listInsertedSpheres();
     void removeFibers(const std::vector<int>& fibers);
 
     // Checkpoints (dem/README.md, "Checkpoints and restart"): every array of the state that later steps
@@ -158,6 +164,8 @@ private:
     // watchdog and the step's start positions see the unwrapped motion).
     void updateNeighbors(bool wrap = true);
     void rebuildCandidates(double skin = 0.0);
+    // Each sphere's ring index along its fiber (ring_), for self-contact.
+    void updateRings();
     // Flow at every sphere at time t, the drag coefficients there and the plane walls' velocities.
     void sampleFlowAndDrag(double t);
     void accumulateLoads();

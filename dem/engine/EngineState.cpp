@@ -91,6 +91,7 @@ template <class Self, class IO> void Engine::stateFields(Self& self, const IO& i
     io("stats/brokenBonds", self.stats_.brokenBonds);
     io("stats/substeppedFibers", self.stats_.substeppedFibers);
     io("stats/neighborBuilds", self.contactStats_.neighborBuilds);
+    io("stats/neighborAdditions", self.contactStats_.neighborAdditions);
     io("stats/largestOverlap", self.contactStats_.largestOverlap);
     io("stats/touchingPairs", self.contactStats_.touchingPairs);
     io("stats/wallContacts", self.contactStats_.wallContacts);

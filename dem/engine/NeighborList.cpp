@@ -2,9 +2,12 @@
 
 #include "Parallel.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace fnz::dem {
@@ -148,7 +151,13 @@ void NeighborList::build(std::span<const Vector3d> x, std::span<const double> ra
         pairs_.shift.insert(pairs_.shift.end(), p.shift.begin(), p.shift.end());
     }
 
+    index(n);
+}
+
+void NeighborList::index(std::size_t n)
+{
     // Incidence: the pairs of each sphere, in pair order.
+    pairs_.incidentStart.assign(n + 1, 0);
     for (std::size_t p = 0; p < pairs_.size(); ++p) {
         ++pairs_.incidentStart[pairs_.i[p] + 1];
         ++pairs_.incidentStart[pairs_.j[p] + 1];
@@ -160,6 +169,107 @@ void NeighborList::build(std::span<const Vector3d> x, std::span<const double> ra
         pairs_.incident[fill[pairs_.i[p]]++] = static_cast<int>(p);
         pairs_.incident[fill[pairs_.j[p]]++] = static_cast<int>(p);
     }
+}
+
+bool NeighborList::candidate(std::span<const Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
+                             std::span<const int> ring, std::size_t a, std::size_t b, Vector3d& shift) const
+{
+    if (fiber[a] == fiber[b] && (selfGap_ <= 0 || ring.size() != x.size() || std::abs(ring[a] - ring[b]) < selfGap_))
+        return false;
+    const Vector3d raw = x[b] - x[a];
+    const double reach = radius[a] + radius[b] + skin_;
+    const Vector3d d = domain_.minimumImage(raw);
+    if (d.squaredNorm() >= reach * reach) return false;
+    shift = d - raw;
+    return true;
+}
+
+void NeighborList::addSpheres(std::span<const Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
+                              std::size_t first, std::span<const int> ring)
+{
+    const std::size_t n = x.size();
+    if (first >= n) return;
+    // The new spheres in runs of one fiber, each run's bounding box widened by the cutoff (periodic axes:
+    // unbounded), and the box of them all: a sphere outside it is no pair of any new one.
+    const double aMax = *std::max_element(radius.begin(), radius.end());
+    const double cutoff = 2.0 * aMax + skin_;
+    struct Run {
+        std::size_t begin, end;
+        Eigen::AlignedBox3d box;
+    };
+    std::vector<Run> runs;
+    Eigen::AlignedBox3d all;
+    for (std::size_t k = first; k < n; ++k) {
+        if (runs.empty() || fiber[k] != fiber[runs.back().end - 1]) runs.push_back({k, k, Eigen::AlignedBox3d()});
+        runs.back().end = k + 1;
+        runs.back().box.extend(x[k]);
+    }
+    for (Run& r : runs) {
+        r.box.min().array() -= cutoff;
+        r.box.max().array() += cutoff;
+        for (int a = 0; a < 3; ++a)
+            if (domain_.periodicAxis(a)) {
+                r.box.min()[a] = -std::numeric_limits<double>::infinity();
+                r.box.max()[a] = std::numeric_limits<double>::infinity();
+            }
+        all.extend(r.box);
+    }
+    // New pairs (j, k), j < k, k a new sphere.
+    struct Pair {
+        int i, j;
+        Vector3d shift;
+    };
+    std::vector<Pair> added;
+    for (std::size_t j = 0; j < n; ++j) {
+        if (!all.contains(x[j])) continue;
+        for (const Run& r : runs) {
+            if (r.end <= j + 1 || !r.box.contains(x[j])) continue;
+            for (std::size_t k = std::max(r.begin, j + 1); k < r.end; ++k) {
+                Vector3d shift;
+                if (candidate(x, radius, fiber, ring, j, k, shift)) added.push_back({static_cast<int>(j), static_cast<int>(k), shift});
+            }
+        }
+    }
+    std::sort(added.begin(), added.end(), [](const Pair& a, const Pair& b) { return PairList::key(a.i, a.j) < PairList::key(b.i, b.j); });
+    // Merged with the listed pairs (both in key order).
+    PairList merged;
+    const std::size_t total = pairs_.size() + added.size();
+    merged.i.reserve(total);
+    merged.j.reserve(total);
+    merged.shift.reserve(total);
+    std::size_t p = 0;
+    for (const Pair& q : added) {
+        for (; p < pairs_.size() && PairList::key(pairs_.i[p], pairs_.j[p]) < PairList::key(q.i, q.j); ++p) {
+            merged.i.push_back(pairs_.i[p]);
+            merged.j.push_back(pairs_.j[p]);
+            merged.shift.push_back(pairs_.shift[p]);
+        }
+        merged.i.push_back(q.i);
+        merged.j.push_back(q.j);
+        merged.shift.push_back(q.shift);
+    }
+    merged.i.insert(merged.i.end(), pairs_.i.begin() + static_cast<std::ptrdiff_t>(p), pairs_.i.end());
+    merged.j.insert(merged.j.end(), pairs_.j.begin() + static_cast<std::ptrdiff_t>(p), pairs_.j.end());
+    merged.shift.insert(merged.shift.end(), pairs_.shift.begin() + static_cast<std::ptrdiff_t>(p), pairs_.shift.end());
+    pairs_ = std::move(merged);
+    index(n);
+}
+
+void NeighborList::removeSpheres(const std::vector<int>& oldToNew, std::size_t count)
+{
+    std::size_t out = 0;
+    for (std::size_t p = 0; p < pairs_.size(); ++p) {
+        const int a = oldToNew[static_cast<std::size_t>(pairs_.i[p])], b = oldToNew[static_cast<std::size_t>(pairs_.j[p])];
+        if (a < 0 || b < 0) continue;
+        pairs_.i[out] = a;
+        pairs_.j[out] = b;
+        pairs_.shift[out] = pairs_.shift[p];
+        ++out;
+    }
+    pairs_.i.resize(out);
+    pairs_.j.resize(out);
+    pairs_.shift.resize(out);
+    index(count);
 }
 
 } // namespace fnz::dem

@@ -44,6 +44,15 @@ public:
     }
     // Self-contact of bending fibers: pairs of one fiber whose ring indices differ by at least `gap` (0: none).
     void setSelfContact(int gap) { selfGap_ = gap; }
+    // Spheres [first, x.size()) were appended (fibers entering): their pairs with every sphere, judged at
+    // the positions x (for the spheres listed before, the owner's reference positions: see
+    // ContactCandidates::addSpheres), merged into the (i, j) order. The cells are not kept for it: the
+    // spheres are searched in the bounding box of the new ones.
+    void addSpheres(std::span<const Eigen::Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
+                    std::size_t first, std::span<const int> ring = {});
+    // Spheres removed (oldToNew[k]: new index of old sphere k, -1: gone; the kept ones keep their order, so
+    // the (i, j) order holds): their pairs go, the others are renumbered; `count` spheres remain.
+    void removeSpheres(const std::vector<int>& oldToNew, std::size_t count);
 
     const PairList& pairs() const { return pairs_; }
     double skin() const { return skin_; }
@@ -55,6 +64,12 @@ public:
 private:
     // The checkpointed members, for saveState (Self const) and loadState.
     template <class Self, class IO> static void stateFields(Self& self, const IO& io);
+    // Whether spheres a and b (either order) are a candidate pair by fiber and ring, and if so within the
+    // cutoff: then the lattice vector of b's nearest image is in shift.
+    bool candidate(std::span<const Eigen::Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
+                   std::span<const int> ring, std::size_t a, std::size_t b, Eigen::Vector3d& shift) const;
+    // incidentStart and incident of the pairs, for n spheres.
+    void index(std::size_t n);
     Domain domain_;
     double skin_ = 0.0;
     PairList pairs_;

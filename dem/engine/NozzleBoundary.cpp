@@ -4,6 +4,7 @@
 #include "Seeding.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -57,6 +58,12 @@ NozzleBoundary::NozzleBoundary(const Engine& engine) : rng_(engine.scene().fiber
 
 void NozzleBoundary::update(Engine& engine, std::vector<ExitRecord>& exits)
 {
+    const auto start = std::chrono::steady_clock::now();
+    struct Timed {
+        Engine& engine;
+        std::chrono::steady_clock::time_point start;
+        ~Timed() { engine.addBoundaryTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()); }
+    } timed{engine, start};
     const ParticleStore& s = engine.store();
     const FiberArrays& f = s.fibers;
     const double zOut = engine.scene().flow.foam()->geometry().zOutlet;
@@ -105,6 +112,7 @@ void NozzleBoundary::update(Engine& engine, std::vector<ExitRecord>& exits)
     balance_.inside = static_cast<long>(engine.store().fibers.size());
     if (stop) throw NumericalError(report.str());
     if (rate_ > 0.0) insertInflow(engine);
+    engine.listInsertedSpheres(); // before a checkpoint: the lists it stores are those the next step uses
     balance_.inside = static_cast<long>(engine.store().fibers.size());
 }
 
@@ -122,9 +130,7 @@ void NozzleBoundary::insertInflow(Engine& engine)
     box.box = true;
     box.lo = Vector3d(-radius_, -radius_, slabLo_ - l.length());
     box.hi = Vector3d(radius_, radius_, slabHi_ + l.length());
-    SphereGrid grid(box, contact);
-    for (const Vector3d& x : engine.store().spheres.x)
-        if (x.z() >= box.lo.z()) grid.insert(x);
+    SphereGrid grid(box, contact, engine.store().spheres.x);
     std::vector<Vector3d> trial(offsets.size());
     while (static_cast<double>(inflowInserted_) + 1.0 <= due_) {
         bool placed = false;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <numeric>
 
 namespace fnz::dem {
 
@@ -158,6 +159,28 @@ SphereGrid::SphereGrid(const Domain& d, double cell) : domain_(d), cell_(cell)
     for (int a = 0; a < 3; ++a) dims_[a] = std::max(1, static_cast<int>(std::floor(d.size()[a] / cell)));
 }
 
+SphereGrid::SphereGrid(const Domain& d, double cell, std::span<const Vector3d> x) : SphereGrid(d, cell)
+{
+    // Counting sort of the centres inside the box by cell.
+    // One cell more per axis than the hash grid counts: the cells cover the box up to its upper faces.
+    for (int a = 0; a < 3; ++a) flatDims_[a] = dims_[a] + 1;
+    const auto flatIndex = [&](const Vector3d& p) -> long {
+        for (int a = 0; a < 3; ++a)
+            if (!(p[a] >= d.lo[a] && p[a] <= d.hi[a])) return -1;
+        const std::array<int, 3> c = index(p);
+        return flatCell(c);
+    };
+    flatStart_.assign(static_cast<std::size_t>(flatDims_[0]) * flatDims_[1] * flatDims_[2] + 1, 0);
+    std::vector<long> at(x.size());
+    for (std::size_t k = 0; k < x.size(); ++k)
+        if ((at[k] = flatIndex(x[k])) >= 0) ++flatStart_[static_cast<std::size_t>(at[k]) + 1];
+    std::partial_sum(flatStart_.begin(), flatStart_.end(), flatStart_.begin());
+    flat_.resize(static_cast<std::size_t>(flatStart_.back()));
+    std::vector<int> fill(flatStart_.begin(), flatStart_.end() - 1);
+    for (std::size_t k = 0; k < x.size(); ++k)
+        if (at[k] >= 0) flat_[static_cast<std::size_t>(fill[static_cast<std::size_t>(at[k])]++)] = x[k];
+}
+
 void SphereGrid::insert(const Vector3d& x) { cells_[key(index(x))].push_back(x); }
 
 bool SphereGrid::clear(const Vector3d& x, double distance) const
@@ -167,6 +190,10 @@ bool SphereGrid::clear(const Vector3d& x, double distance) const
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
                 const std::array<int, 3> n{c[0] + dx, c[1] + dy, c[2] + dz};
+                if (const long f = flatStart_.empty() ? -1 : flatCell(n); f >= 0) {
+                    for (int s = flatStart_[static_cast<std::size_t>(f)]; s < flatStart_[static_cast<std::size_t>(f) + 1]; ++s)
+                        if ((flat_[static_cast<std::size_t>(s)] - x).squaredNorm() < distance * distance) return false;
+                }
                 const auto it = cells_.find(key(n));
                 if (it == cells_.end()) continue;
                 for (const Vector3d& y : it->second)
@@ -180,6 +207,13 @@ std::array<int, 3> SphereGrid::index(const Vector3d& x) const
     std::array<int, 3> c{};
     for (int a = 0; a < 3; ++a) c[a] = static_cast<int>(std::floor((x[a] - domain_.lo[a]) / cell_));
     return c;
+}
+
+long SphereGrid::flatCell(std::array<int, 3> c) const
+{
+    for (int a = 0; a < 3; ++a)
+        if (c[a] < 0 || c[a] >= flatDims_[a]) return -1;
+    return c[0] + static_cast<long>(flatDims_[0]) * (c[1] + static_cast<long>(flatDims_[1]) * c[2]);
 }
 
 std::uint64_t SphereGrid::key(std::array<int, 3> c) const

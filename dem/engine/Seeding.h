@@ -11,8 +11,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cstdint>
 #include <random>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -68,6 +70,9 @@ double seedingContactDistance(const FiberLayout& layout);
 class SphereGrid {
 public:
     SphereGrid(const Domain& d, double cell);
+    // With the centres `x` placed at once (sorted into flat cells of the box; centres outside the box are
+    // left out, so the box must reach a cell beyond every query: for a non-periodic box only).
+    SphereGrid(const Domain& d, double cell, std::span<const Eigen::Vector3d> x);
     void insert(const Eigen::Vector3d& x);
     // No placed centre closer than `distance` (minimum image).
     bool clear(const Eigen::Vector3d& x, double distance) const;
@@ -79,6 +84,11 @@ private:
     double cell_;
     std::array<int, 3> dims_{};
     std::unordered_map<std::uint64_t, std::vector<Eigen::Vector3d>> cells_;
+    // The centres placed at construction, by flat cell index ix + nx (iy + ny iz) (-1: outside those cells).
+    long flatCell(std::array<int, 3> c) const;
+    std::array<int, 3> flatDims_{};
+    std::vector<int> flatStart_;
+    std::vector<Eigen::Vector3d> flat_;
 };
 
 } // namespace fnz::dem

@@ -130,6 +130,65 @@ TEST_CASE("a sphere pressed against the cylindrical mesh wall gets the Hertz for
     CHECK(onCylinder <= hertz(delta + sag) * (1.0 + 1e-9));
 }
 
+TEST_CASE("a sphere gliding along the mesh wall keeps the lists; one approaching it makes them stale", "[dem][foam][walls]")
+{
+    // A sphere on the inward normal through a wall facet's centroid, a gap of 3 skins from the facet's plane
+    // (no wall candidate), glides along the pipe (axially uniform mesh: the facets at that angle are one
+    // plane) 10 times its wall budget of 2.5 skins: its distance is queried again and the lists stay valid.
+    // Then it approaches the wall: not stale while the gap stays above half a skin (the budget's
+    // guarantee), stale once the sphere has moved past it.
+    fnz::test::TempDir tmp("demFoamWallGlide");
+    const fs::path dir = pipeCase(tmp);
+    const fnz::dem::FoamField field(fnz::dem::FoamFlowSettings{dir});
+    const double a = 10e-6, skin = 8e-6;
+    fnz::dem::ContactCandidates candidates(fnz::dem::Domain{}, skin, false, 0, false, &field.wall());
+    const fnz::mesh::WallTriangles& wt = field.wall().triangles();
+    std::size_t pick = 0;
+    const auto centroidOf = [&](std::size_t t) {
+        return Vector3d((wt.points[wt.triangles[t][0]] + wt.points[wt.triangles[t][1]] + wt.points[wt.triangles[t][2]]) / 3.0);
+    };
+    for (std::size_t t = 0; t < wt.triangles.size(); ++t)
+        if (std::abs(centroidOf(t).z() - 0.5e-3) < std::abs(centroidOf(pick).z() - 0.5e-3)) pick = t;
+    const auto& tri = wt.triangles[pick];
+    const Vector3d p0 = wt.points[tri[0]], p1 = wt.points[tri[1]], p2 = wt.points[tri[2]];
+    const Vector3d outward = (p1 - p0).cross(p2 - p0).normalized();
+    REQUIRE(std::abs(outward.z()) < 1e-9); // a facet of the cylinder
+    const auto atGap = [&](double gap, double z) {
+        Vector3d x = centroidOf(pick) - outward * (a + gap);
+        x.z() = z;
+        return x;
+    };
+    std::vector<Vector3d> x{atGap(3.0 * skin, 0.5e-3)};
+    const std::vector<double> r{a};
+    const std::vector<int> fiber{0};
+    candidates.rebuild(x, r, fiber, {});
+    REQUIRE(candidates.wallSphere().empty());
+    const double budget = 2.5 * skin, glide = 10.0 * budget;
+    const int steps = 100;
+    for (int k = 1; k <= steps; ++k) {
+        // Carried by a flow along the wall (its own motion affine: no pair term).
+        const std::vector<Vector3d> u{Vector3d(0.0, 0.0, glide / steps / 1e-3)};
+        candidates.advanceAffine(u, 0.0, 1e-3);
+        x[0] = atGap(3.0 * skin, 0.5e-3 + glide * k / steps);
+        INFO("glide step " << k);
+        REQUIRE_FALSE(candidates.stale(x));
+    }
+    // The approach, from new lists at the glide's end (a query there), recorded as the flow's motion too,
+    // so that only the wall budget can stale the lists.
+    const double z = x[0].z();
+    fnz::dem::ContactCandidates approach(fnz::dem::Domain{}, skin, false, 0, false, &field.wall());
+    approach.rebuild(x, r, fiber, {});
+    const auto moveTo = [&](const Vector3d& to) {
+        const std::vector<Vector3d> u{(to - x[0]) / 1e-3};
+        approach.advanceAffine(u, 0.0, 1e-3);
+        x[0] = to;
+    };
+    moveTo(atGap(0.55 * skin, z)); // moved 2.45 skins toward the wall since the query
+    CHECK_FALSE(approach.stale(x));
+    moveTo(atGap(0.45 * skin, z)); // 2.55 skins: past the budget, and within a skin of the wall
+    CHECK(approach.stale(x));
+}
+
 TEST_CASE("random seeding in a slab about one fiber length thick is isotropic", "[dem][foam][seeding]")
 {
     fnz::test::TempDir tmp("demFoamSeedIso");

@@ -6,6 +6,7 @@
 #include "DemTestSupport.h"
 #include "Engine.h"
 #include "InputError.h"
+#include "ContactCandidates.h"
 #include "NeighborList.h"
 #include "Parallel.h"
 #include "Seeding.h"
@@ -300,4 +301,110 @@ TEST_CASE("two fibers meeting in shear approach the hard-contact limit as the co
     // and at 3 GPa (overlap ~2 % of d) it is within a few % of the contacts' whole effect.
     CHECK(distance(soft, stiff) > 2.0 * distance(mid, stiff));
     CHECK(distance(mid, stiff) < 0.05 * distance(free, stiff));
+}
+
+TEST_CASE("contact lists extended by entering spheres and cut by leaving ones miss no touching pair", "[dem][neighbors]")
+{
+    // Spheres in simple shear with a random non-affine jitter; every few steps spheres enter (placed just
+    // outside contact of a listed sphere) and others leave. The lists are rebuilt only when stale() says so,
+    // never for an entry or an exit: at every step each touching pair (brute force) must be a candidate, and
+    // after each entry the new spheres' pairs must be exactly those within the cutoff of the listed spheres'
+    // reference positions (their positions at the build moved on by the recorded shear, tracked here).
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    fnz::dem::Domain d; // unbounded, no periodic images
+    const double a = 1e-6, skin = 0.4e-6, gammaDot = 10.0, dt = 2e-3, jitter = 0.02e-6;
+    std::vector<Vector3d> x, atBuild, affine;
+    std::vector<double> radius;
+    std::vector<int> fiber;
+    std::vector<unsigned char> entered; // entered since the last build
+    int fibers = 0;
+    auto add = [&](const Vector3d& p) {
+        x.push_back(p);
+        atBuild.push_back(p);
+        affine.push_back(Vector3d::Zero());
+        radius.push_back(a);
+        fiber.push_back(fibers++);
+        entered.push_back(1);
+    };
+    for (int k = 0; k < 400; ++k) add(Vector3d(u(rng), u(rng), u(rng)) * 2.4e-5);
+    fnz::dem::ContactCandidates c(d, skin, true, 0, true);
+    auto rebuild = [&] {
+        c.rebuild(x, radius, fiber, {});
+        atBuild = x;
+        affine.assign(x.size(), Vector3d::Zero());
+        entered.assign(x.size(), 0);
+    };
+    rebuild();
+    auto listed = [&](int i, int j) {
+        const fnz::dem::PairList& p = c.pairs();
+        if (i > j) std::swap(i, j);
+        for (int e = p.incidentStart[i]; e < p.incidentStart[i + 1]; ++e)
+            if (p.i[p.incident[e]] == i && p.j[p.incident[e]] == j) return true;
+        return false;
+    };
+    long builds = 1, entries = 0, exits = 0, touching = 0, touchingEntered = 0, entryPairs = 0;
+    for (int step = 0; step < 600; ++step) {
+        if (c.stale(x)) {
+            rebuild();
+            ++builds;
+        }
+        // Every touching pair is a candidate.
+        for (std::size_t i = 0; i < x.size(); ++i)
+            for (std::size_t j = i + 1; j < x.size(); ++j)
+                if ((x[j] - x[i]).norm() < radius[i] + radius[j]) {
+                    ++touching;
+                    if (entered[i] || entered[j]) ++touchingEntered;
+                    INFO("step " << step << ", pair " << i << " " << j);
+                    REQUIRE(listed(int(i), int(j)));
+                }
+        // The motion: the shear (its affine part recorded) and a jitter; touching spheres may overlap (no
+        // contact law here), which only makes more pairs to check.
+        std::vector<Vector3d> flow(x.size());
+        for (std::size_t k = 0; k < x.size(); ++k) flow[k] = Vector3d(gammaDot * x[k].z(), 0, 0);
+        c.advanceAffine(flow, gammaDot, dt);
+        for (std::size_t k = 0; k < x.size(); ++k) {
+            affine[k] += dt * flow[k];
+            x[k] += dt * flow[k] + jitter * Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+        }
+        if (step % 7 == 3) {
+            // An exit: a random sphere goes (the others keep their order).
+            const std::size_t gone = static_cast<std::size_t>(u(rng) * static_cast<double>(x.size()));
+            std::vector<int> map(x.size());
+            for (std::size_t k = 0, next = 0; k < x.size(); ++k) map[k] = k == gone ? -1 : int(next++);
+            c.remap(map);
+            for (auto* v : {&x, &atBuild, &affine}) v->erase(v->begin() + static_cast<long>(gone));
+            radius.erase(radius.begin() + static_cast<long>(gone));
+            fiber.erase(fiber.begin() + static_cast<long>(gone));
+            entered.erase(entered.begin() + static_cast<long>(gone));
+            ++exits;
+        }
+        if (step % 5 == 1 && !c.stale(x)) {
+            // An entry of two spheres, each 2a + skin/2 from a listed sphere.
+            const std::size_t first = x.size();
+            for (int e = 0; e < 2; ++e) {
+                const std::size_t near = static_cast<std::size_t>(u(rng) * static_cast<double>(first));
+                const Vector3d dir(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+                add(x[near] + (2 * a + 0.5 * skin) * dir.normalized());
+            }
+            c.addSpheres(x, radius, fiber, {});
+            ++entries;
+            REQUIRE(c.listedSpheres() == x.size());
+            for (std::size_t k = first; k < x.size(); ++k)
+                for (std::size_t j = 0; j < k; ++j) {
+                    const Vector3d reference = j < first ? Vector3d(atBuild[j] + affine[j]) : x[j];
+                    const bool within = (x[k] - reference).norm() < radius[j] + radius[k] + skin;
+                    INFO("entry " << entries << ": new sphere " << k << ", sphere " << j);
+                    CHECK(listed(int(j), int(k)) == within);
+                    entryPairs += within;
+                }
+        }
+    }
+    INFO(builds << " builds, " << entries << " entries, " << exits << " exits, " << touching << " touching pairs checked ("
+                << touchingEntered << " with an entered sphere)");
+    CHECK(entries > 50);
+    CHECK(exits > 50);
+    CHECK(entryPairs > 50);
+    CHECK(touchingEntered > 20);
+    CHECK(builds < 600 / 3); // the lists outlive entries and exits
 }
