@@ -16,8 +16,9 @@ using Eigen::Vector3d;
 
 namespace {
 
-// More cells than this many per sphere only cost memory (sparse scenes with a large box).
-constexpr double maxCellsPerSphere = 4.0;
+// More cells than this many per sphere only cost memory (64 B per sphere here); fewer make the cells of a
+// sparse scene (a nozzle's barrel and capillary in one box) wider than the cutoff and the search longer.
+constexpr double maxCellsPerSphere = 16.0;
 
 } // namespace
 
@@ -93,21 +94,26 @@ void NeighborList::build(std::span<const Vector3d> x, std::span<const double> ra
         if (self) cellRing_[c] = ring[k];
     }
 
-    // Pairs i < j of different fibers (or of one fiber, rings selfGap_ apart) within the cutoff, row by row; rows of a block of spheres go to
-    // that thread's buffer, buffers are joined in thread order (the serial order for any thread count).
+    // Pairs i < j of different fibers (or of one fiber, rings selfGap_ apart) within the cutoff. The spheres
+    // are visited in cell order (neighbouring spheres after each other: the cells and their spheres stay in
+    // cache), blocks of them per thread; the pairs are then put in (i, j) order, the same for any thread
+    // count.
+    struct Found {
+        int i, j;
+        Vector3d shift;
+    };
     const bool periodic = domain_.periodic;
     const int threads = threadCount();
-    std::vector<PairList> part(static_cast<std::size_t>(threads));
+    std::vector<std::vector<Found>> part(static_cast<std::size_t>(threads));
     parallelBlocks(n, threads, [&](std::size_t begin, std::size_t end, int t) {
-        PairList& out = part[static_cast<std::size_t>(t)];
-        std::vector<std::pair<int, Vector3d>> row;
-        for (std::size_t ii = begin; ii < end; ++ii) {
-            const int i = static_cast<int>(ii);
-            const int c = cellOf_[ii];
-            const Vector3d xi = x[ii];
-            const double ri = radius[ii];
-            const int fi = fiber[ii];
-            const int ringI = self ? ring[ii] : 0;
+        std::vector<Found>& out = part[static_cast<std::size_t>(t)];
+        for (std::size_t si = begin; si < end; ++si) {
+            const int i = cellSpheres_[si];
+            const int c = cellOf_[static_cast<std::size_t>(i)];
+            const Vector3d xi = cellX_[si];
+            const double ri = cellRadius_[si];
+            const int fi = cellFiber_[si];
+            const int ringI = self ? cellRing_[si] : 0;
             const std::array<int, 3> at{c % dims[0], (c / dims[0]) % dims[1], c / (dims[0] * dims[1])};
             // Neighbour cells per axis, each once (an axis with fewer than three cells wraps onto itself).
             std::array<std::array<int, 3>, 3> near{};
@@ -120,7 +126,6 @@ void NeighborList::build(std::span<const Vector3d> x, std::span<const double> ra
                     if (std::find(near[a].begin(), near[a].begin() + count[a], v) == near[a].begin() + count[a])
                         near[a][count[a]++] = v;
                 }
-            row.clear();
             for (int cz = 0; cz < count[2]; ++cz)
                 for (int cy = 0; cy < count[1]; ++cy)
                     for (int cx = 0; cx < count[0]; ++cx) {
@@ -134,21 +139,32 @@ void NeighborList::build(std::span<const Vector3d> x, std::span<const double> ra
                             // Without periodic images the raw separation decides at once.
                             if (!periodic && raw.squaredNorm() >= reach * reach) continue;
                             const Vector3d d = domain_.minimumImage(raw);
-                            if (d.squaredNorm() < reach * reach) row.emplace_back(j, d - raw);
+                            if (d.squaredNorm() < reach * reach) out.push_back({i, j, d - raw});
                         }
                     }
-            std::sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-            for (const auto& [j, shift] : row) {
-                out.i.push_back(i);
-                out.j.push_back(j);
-                out.shift.push_back(shift);
-            }
         }
     });
-    for (const PairList& p : part) {
-        pairs_.i.insert(pairs_.i.end(), p.i.begin(), p.i.end());
-        pairs_.j.insert(pairs_.j.end(), p.j.begin(), p.j.end());
-        pairs_.shift.insert(pairs_.shift.end(), p.shift.begin(), p.shift.end());
+    // (i, j) order: counted by i, placed, each row sorted by j.
+    std::vector<int> rowStart(n + 1, 0);
+    for (const auto& found : part)
+        for (const Found& f : found) ++rowStart[static_cast<std::size_t>(f.i) + 1];
+    std::partial_sum(rowStart.begin(), rowStart.end(), rowStart.begin());
+    std::vector<Found> rows(static_cast<std::size_t>(rowStart[n]));
+    {
+        std::vector<int> fill(rowStart.begin(), rowStart.end() - 1);
+        for (const auto& found : part)
+            for (const Found& f : found) rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(f.i)]++)] = f;
+    }
+    parallelFor(n, serialSpheres, [&](std::size_t i) {
+        std::sort(rows.begin() + rowStart[i], rows.begin() + rowStart[i + 1], [](const Found& a, const Found& b) { return a.j < b.j; });
+    });
+    pairs_.i.resize(rows.size());
+    pairs_.j.resize(rows.size());
+    pairs_.shift.resize(rows.size());
+    for (std::size_t p = 0; p < rows.size(); ++p) {
+        pairs_.i[p] = rows[p].i;
+        pairs_.j[p] = rows[p].j;
+        pairs_.shift[p] = rows[p].shift;
     }
 
     index(n);
