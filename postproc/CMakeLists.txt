@@ -30,7 +30,8 @@ target_include_directories(fnz_nozzlepost PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/noz
 target_link_libraries(fnz_nozzlepost PUBLIC fnz_postproc fnz_sampling fnz_polymesh fnz_nozzle PRIVATE fnz_warnings)
 # Per-fiber measures need the DEM module's frame type (dem/io/FiberFile.h).
 if(TARGET fnz_fiberio)
-  target_sources(fnz_nozzlepost PRIVATE nozzle/FiberMeasures.cpp nozzle/FiberTable.cpp)
+  target_sources(fnz_nozzlepost PRIVATE nozzle/FiberMeasures.cpp nozzle/FiberTable.cpp nozzle/FiberFragments.cpp
+    nozzle/ElasticFibers.cpp)
   target_link_libraries(fnz_nozzlepost PUBLIC fnz_fiberio)
 endif()
 

@@ -3,6 +3,7 @@
 #include "AlignmentContacts.h"
 #include "CellOrientation.h"
 #include "Dictionary.h"
+#include "ElasticFibers.h"
 #include "ExitRecords.h"
 #include "FiberFile.h"
 #include "FiberMeasures.h"
@@ -22,6 +23,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <ostream>
 #include <sstream>
 
@@ -342,6 +344,65 @@ void writeAlignmentContacts(const fs::path& dir, const fs::path& h5, const io::F
     out.precision(old);
 }
 
+// ---- elastic fibers: bending, broken bonds, fragments entering and leaving ------------------
+
+constexpr const char* elasticFiles[] = {"bending.csv",         "bendingHistogram.csv", "brokenBonds.csv",
+                                        "bondBreaks.csv",      "fragmentLengths.csv",  "fragmentSummary.csv",
+                                        "fiberFragments.csv",  "elasticFibers.png"};
+
+// The tables and plot of the tracker that saw every frame; without bonds in the frames (rigid
+// fibers) a notice, and earlier tables removed. Prints the bending of `section`, the broken bonds per
+// section and the fragment lengths entering and leaving.
+void writeElasticFibers(const fs::path& dir, const fs::path& caseDir, const fs::path& h5,
+                        const ElasticFiberTracker& tracker, bool withBonds, double steadyStart,
+                        const std::string& section, std::ostream& out, std::ostream& log)
+{
+    if (!withBonds) {
+        for (const char* f : elasticFiles) fs::remove(dir / f);
+        out << "fiberPost: elastic fiber analyses skipped: the frames of " << h5.string()
+            << " carry no bonds (rigid fibers)\n";
+        return;
+    }
+    std::map<long, double> exits;
+    const fs::path exitFile = caseDir / "dem" / "exits.csv";
+    if (fs::exists(exitFile))
+        for (const ExitRecord& e : readExitRecords(exitFile)) exits.emplace(e.fiber, e.time);
+    const ElasticResult r = tracker.result(exits, steadyStart);
+    foam::writeFileAtomic(dir / "bending.csv", bendingTable(r));
+    foam::writeFileAtomic(dir / "bendingHistogram.csv", bendingHistogramTable(r));
+    foam::writeFileAtomic(dir / "brokenBonds.csv", brokenBondsTable(r));
+    foam::writeFileAtomic(dir / "bondBreaks.csv", bondBreaksTable(r));
+    foam::writeFileAtomic(dir / "fragmentLengths.csv", fragmentLengthsTable(r));
+    foam::writeFileAtomic(dir / "fragmentSummary.csv", fragmentSummaryTable(r));
+    foam::writeFileAtomic(dir / "fiberFragments.csv", fiberFragmentsTable(r));
+    runPlot("plotElasticFibers.py", {dir.string(), (dir / "elasticFibers.png").string()}, log);
+
+    const auto old = out.precision(4);
+    for (const BendingRegion& b : r.bending)
+        if (b.region == section)
+            out << "fiberPost: bending in the " << section << " (" << b.frames << " steady frames, " << b.samples
+                << " fragment samples): 1 - end-to-end/contour " << b.meanDeviation << " +- " << b.deviationStdError
+                << " (largest " << b.largestDeviation << "), largest curvature " << b.meanCurvature << " +- "
+                << b.curvatureStdError << " 1/m (largest " << b.largestCurvature << " 1/m), bent (DEM flag) "
+                << (b.samples ? 100.0 * static_cast<double>(b.bent) / static_cast<double>(b.samples) : nan) << " %\n";
+    out << "fiberPost: broken bonds: " << r.events.size() << " over " << r.frames << " frames, by the fiber's section in "
+        << "the first frame that shows them:";
+    const char* sep = " ";
+    for (const BreakRegion& b : r.breaks)
+        if (b.region.find('/') == std::string::npos && b.region != "nozzle")
+            out << sep << b.region << " " << b.bonds << " (" << b.fibers << " fibers)", sep = ", ";
+    out << "\n";
+    for (const LengthPopulation& p : r.lengths)
+        out << "fiberPost: fragments " << p.name << ": " << p.fibers << " fibers, " << p.fragments << " fragments ("
+            << p.brokenFibers << " fibers in pieces), number-mean length " << p.numberMean * 1e3 << " +- "
+            << p.numberMeanStdError * 1e3 << " mm, weight-mean " << p.weightMean * 1e3 << " mm, shortest "
+            << p.shortest * 1e3 << " mm\n";
+    if (r.exitsWithoutFrame)
+        log << "fiberPost: warning: " << r.exitsWithoutFrame << " exits of " << exitFile.string()
+            << " are of fibers no frame shows (left before their first frame): not in the leaving fragments\n";
+    out.precision(old);
+}
+
 // ---- fiber-wall loads over the steady window ------------------------------------------------
 
 constexpr const char* wallFieldNames[] = {"fiberWallLoad", "fiberWallNormalLoad", "fiberWallTangentialLoad",
@@ -479,9 +540,16 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
     if (reader.frameCount() == 0) throw InputError(h5.string() + ": no frames yet");
     std::vector<FrameStats> stats;
     std::string lastFiberTable;
+    std::vector<NozzleRegion> sections;
+    for (const NozzleRegion& r : regions)
+        if (r.kind == "section") sections.push_back(r);
+    ElasticFiberTracker elastic(sections, g, s.elastic); // fragments, bending, breaks (frames with bonds)
+    bool withBonds = false;
     for (std::size_t f = 0; f < reader.frameCount(); ++f) {
         const io::FiberFrame fr = reader.frame(f, true);
         const std::vector<FiberMeasure> m = measureFibers(fr, h5.string());
+        withBonds = withBonds || !fr.bondSpheres.empty();
+        elastic.add(fr, frameWhere(reader, h5, f));
         stats.push_back(frameStats(fr.time, regions, outletRegion, g, samplesOf(fr, m, s.fiberVolume), s.histogramBins));
         if (f + 1 == reader.frameCount()) lastFiberTable = fiberTable(fr, m, g, optionalFiberColumns(fr));
     }
@@ -504,6 +572,8 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
     const std::string section = g.coneLength() > 0.0 ? "cone" : "nozzle";
     std::ostringstream alignment;
     writeAlignmentContacts(dir, h5, reader, regions, g, steadyStart, s.alignment, section, alignment, log);
+    std::ostringstream elasticOut;
+    writeElasticFibers(dir, caseDir, h5, elastic, withBonds, steadyStart, section, elasticOut, log);
 
     // 4. The streamline Folgar-Tucker model on the same flow; 5. the binned orientation field; 6. the
     // fiber-wall loads over the steady window (printed below).
@@ -555,6 +625,7 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
         << ") " << phiCentre << ", edge (" << edgeName.substr(section.size() + 1) << ") " << phiEdge << ", whole "
         << phiSection << "\n";
     out << alignment.str();
+    out << elasticOut.str();
     if (s.meshFields)
         out << "fiberPost: wrote fiberA, fiberAzz, fiberCount (" << samples << " centroid samples over " << fieldFrames
             << " frames, " << outside << " outside the mesh) into " << (flow.caseDir() / flow.timeName()).string()

@@ -94,6 +94,15 @@ void readWallLoadDict(const Dictionary& d, NozzleSettings& s)
     s.wallAxialBins = static_cast<int>(x);
 }
 
+void readFragmentsDict(const Dictionary& d, NozzleSettings& s)
+{
+    d.requireOnly({"lengthBins"});
+    if (!d.found("lengthBins")) return;
+    const double x = d.getInRange("lengthBins", 1, 10000, "(an integer)");
+    if (x != std::floor(x)) d.fail("lengthBins", "expected an integer from 1 to 10000");
+    s.elastic.lengthBins = static_cast<std::size_t>(x);
+}
+
 } // namespace
 
 bool sceneUsesFoamFlow(const fs::path& caseDir)
@@ -128,7 +137,7 @@ NozzleInputs readNozzleInputs(const fs::path& caseDir)
     if (!fs::exists(in.dictFile)) return in;
     const Dictionary d = Dictionary::read(in.dictFile);
     d.requireOnly({"aspectRatio", "volumeFraction", "Ci", "closure", "flowTime", "streamlineFT", "regions",
-                   "steadyState", "meshFields", "fiberVolume", "alignmentContacts", "wallLoad"});
+                   "steadyState", "meshFields", "fiberVolume", "alignmentContacts", "wallLoad", "fragments"});
     if (d.found("aspectRatio")) in.aspectRatio = d.getPositive("aspectRatio");
     if (d.found("volumeFraction")) s.volumeFraction = d.getInRange("volumeFraction", 0.0, 1.0, "(fraction)");
     if (d.found("Ci")) in.ci = d.getNonNegative("Ci");
@@ -141,7 +150,9 @@ NozzleInputs readNozzleInputs(const fs::path& caseDir)
     if (d.found("steadyState")) readSteadyDict(d.subDict("steadyState"), s);
     if (d.found("alignmentContacts")) readAlignmentDict(d.subDict("alignmentContacts"), s);
     if (d.found("wallLoad")) readWallLoadDict(d.subDict("wallLoad"), s);
+    if (d.found("fragments")) readFragmentsDict(d.subDict("fragments"), s);
     s.alignment.batches = s.batches;
+    s.elastic.batches = s.batches;
     return in;
 }
 

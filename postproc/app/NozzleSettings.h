@@ -3,6 +3,7 @@
 #pragma once
 
 #include "AlignmentContacts.h"
+#include "ElasticFibers.h"
 #include "NozzleGeometry.h"
 #include "NozzleRegions.h"
 #include "StreamlineModel.h"
@@ -35,6 +36,7 @@ struct NozzleSettings {
     std::optional<double> fiberVolume; // m3; none: each fiber's envelope from its spheres
     AlignmentContactSettings alignment; // batches: steadyState/batches
     int wallAxialBins = 40;             // wallLoad/axialBins: equal bins along z of wallLoadAxial.csv
+    ElasticSettings elastic;            // fragments/lengthBins; batches: steadyState/batches
 };
 
 // Reads <case>/system/nozzleDict (required), <case>/system/fiberPostDict and

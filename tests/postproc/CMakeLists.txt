@@ -4,7 +4,7 @@ set(postproc_tests testClosure.cpp testFolgarTucker.cpp testOrientationTensor.cp
 set(postproc_libs fnz_postproc fnz_nozzlepost)
 # The case commands need the DEM module's fiber file reader/writer.
 if(TARGET fnz_fiberio)
-  list(APPEND postproc_tests testCaseCommands.cpp testNozzleCase.cpp testWallLoads.cpp)
+  list(APPEND postproc_tests testCaseCommands.cpp testNozzleCase.cpp testWallLoads.cpp testElasticFibers.cpp)
   list(APPEND postproc_libs fnz_fiberio)
 endif()
 fnz_add_tests(postprocTests SOURCES ${postproc_tests} LIBS ${postproc_libs})
