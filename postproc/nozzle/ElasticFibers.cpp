@@ -19,6 +19,9 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
+// a / b, NaN when b is 0.
+double ratio(std::size_t a, std::size_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : nan; }
+
 // Bin of the bending deviation d = 1 - endToEnd/contour: 0 for d < 1e-12, then one per decade up to 1.
 std::size_t bendingBin(double d)
 {
@@ -247,7 +250,7 @@ std::string bendingTable(const ElasticResult& r)
          "curvatureStdError,largestCurvature\n";
     for (const BendingRegion& b : r.bending)
         t << b.region << ',' << b.frames << ',' << b.samples << ','
-          << (b.samples ? static_cast<double>(b.bent) / static_cast<double>(b.samples) : nan) << ',' << b.meanDeviation
+          << ratio(b.bent, b.samples) << ',' << b.meanDeviation
           << ',' << b.deviationStdError << ',' << b.largestDeviation << ',' << b.meanCurvature << ','
           << b.curvatureStdError << ',' << b.largestCurvature << '\n';
     return t.str();
@@ -263,7 +266,7 @@ std::string bendingHistogramTable(const ElasticResult& r)
             const double lo = k == 0 ? 0.0 : std::pow(10.0, static_cast<double>(k) - bendingDecades - 1);
             const double hi = std::pow(10.0, static_cast<double>(k) - bendingDecades);
             t << b.region << ',' << lo << ',' << hi << ',' << b.histogram[k] << ','
-              << (b.samples ? static_cast<double>(b.histogram[k]) / static_cast<double>(b.samples) : nan) << '\n';
+              << ratio(b.histogram[k], b.samples) << '\n';
         }
     return t.str();
 }
@@ -297,7 +300,7 @@ std::string fragmentLengthsTable(const ElasticResult& r)
         for (double x : p.lengthSum) total += x;
         for (std::size_t b = 0; b < p.count.size(); ++b)
             t << p.name << ',' << r.lengthEdges[b] << ',' << r.lengthEdges[b + 1] << ',' << p.count[b] << ','
-              << (p.fragments ? static_cast<double>(p.count[b]) / static_cast<double>(p.fragments) : nan) << ','
+              << ratio(p.count[b], p.fragments) << ','
               << (total > 0.0 ? p.lengthSum[b] / total : nan) << '\n';
     }
     return t.str();
@@ -311,7 +314,7 @@ std::string fragmentSummaryTable(const ElasticResult& r)
          "weightMeanLength,shortest,longest\n";
     for (const LengthPopulation& p : r.lengths)
         t << p.name << ',' << p.fibers << ',' << p.fragments << ','
-          << (p.fibers ? static_cast<double>(p.fragments) / static_cast<double>(p.fibers) : nan) << ',' << p.brokenFibers
+          << ratio(p.fragments, p.fibers) << ',' << p.brokenFibers
           << ',' << p.numberMean << ',' << p.numberMeanStdError << ',' << p.weightMean << ',' << p.shortest << ','
           << p.longest << '\n';
     return t.str();
