@@ -19,6 +19,11 @@ def finite(x):
     return isinstance(x, float) and math.isfinite(x)
 
 
+def legend(ax):
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8)
+
+
 def lengths(ax, t):
     for name, shift in (("entering", -0.2), ("leaving", 0.2)):
         idx = [i for i, p in enumerate(t["population"]) if p == name]
@@ -32,7 +37,7 @@ def lengths(ax, t):
     ax.set_yscale("symlog", linthresh=1)
     ax.set_xlabel("fragment length (mm; principal extent + one sphere diameter)")
     ax.set_ylabel("fragments")
-    ax.legend(fontsize=8)
+    legend(ax)
 
 
 def bending(ax, t):
@@ -44,7 +49,7 @@ def bending(ax, t):
         ax.step(x, [t["fraction"][i] if finite(t["fraction"][i]) else 0.0 for i in idx], where="pre", label=name)
     ax.set_xlabel("log10 of the bin's upper edge of 1 - end-to-end/contour (first bin from 0)")
     ax.set_ylabel("fraction of fragment samples (steady window)")
-    ax.legend(fontsize=8)
+    legend(ax)
 
 
 def breaks(ax, t):

@@ -2,6 +2,8 @@
 // components of the intact bonds on hand-built frames, the bending measure against a circular arc,
 // and the entering/leaving bookkeeping on a synthetic two-frame fiber file with an exits.csv, against
 // values worked out by hand from the frames' construction.
+#include "ConvergedCases.h"
+#include "CsvRows.h"
 #include "ElasticFibers.h"
 #include "ExitRecords.h"
 #include "FiberFile.h"
@@ -369,4 +371,84 @@ TEST_CASE("elastic fibers over two frames: fragments entering and leaving, bond 
     // Frames out of time order are refused.
     CHECK_THROWS_WITH(tracker.add(reader.frame(0, true), "frames/000000.h5"),
                       Contains("frames/000000.h5") && Contains("time order"));
+}
+
+TEST_CASE("fiberPost -case DIR with elastic frames writes the fragment, break and bending tables; rigid frames skip them",
+          "[postproc][elastic][nozzle][foam]")
+{
+    namespace fs = std::filesystem;
+    using fnz::test::num;
+    fnz::test::TempDir tmp("elasticNozzle");
+    const auto dir = tmp / "nozzle";
+    fnz::test::convergedCase("nozzle", dir);
+    fnz::test::writeText(dir / "constant" / "fiberCloudProperties",
+                         "FoamFile { version 2.0; format ascii; class dictionary; object fiberCloudProperties; }\n"
+                         "flow { type foam; }\nfibers { aspectRatio 5.67; volumeFraction 0.1; }\n");
+    fnz::test::writeText(dir / "system" / "fiberPostDict",
+                         "FoamFile { version 2.0; format ascii; class dictionary; object fiberPostDict; }\n"
+                         "steadyState { start 0; }\nfragments { lengthBins 8; }\n");
+    // Five frames 0.1 s apart: fiber 1 moves down the axis from the barrel (4 mm) into the cone (0.8 mm),
+    // its middle bond broken from frame 3 on, and leaves after frame 4; fiber 2 stays in the barrel.
+    const auto write = [&](bool bonds) {
+        fs::remove_all(dir / "dem");
+        fs::create_directories(dir / "dem");
+        fnz::io::FiberFileWriter w(dir / "dem" / "fibers.h5", {{"scene", "elastic nozzle"}});
+        for (int k = 0; k < 5; ++k) {
+            fnz::io::FiberFrame fr;
+            fr.time = 0.1 * k;
+            fr.step = k;
+            addChain(fr, 1, straight(Vector3d(0, 0, 4e-3 - 0.8e-3 * k), Vector3d::UnitZ()),
+                     k >= 3 ? std::vector<int>{3} : std::vector<int>{});
+            addChain(fr, 2, straight(Vector3d(3e-4, 0, 3.5e-3), Vector3d::UnitX()));
+            if (!bonds) fr.bondSpheres.clear(), fr.bondState.clear();
+            w.write(fr);
+        }
+        w.finish();
+        // Fiber 99 (no frame shows it) makes the outlet series, and so the steady window, start at 0.05 s.
+        fnz::test::writeText(dir / "dem" / "exits.csv", std::string(exitRecordsHeader) +
+                                                            "\n0.05,99,0,0,-1e-5,0,0,1,0,0,0\n0.45,1,0,0,-1e-5,0,0,1,0,0,0\n");
+    };
+    const std::string cmd = (fnz::test::binDir() / "fiberPost").string() + " -case '" + dir.string() + "'";
+    const fs::path out = dir / "postProcessing" / "fiberPost";
+
+    write(true);
+    auto r = fnz::test::run(cmd);
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.output, Contains("fiberPost: broken bonds: 1 over 5 frames") && Contains("cone 1 (1 fibers)") &&
+                             Contains("fiberPost: fragments leaving: 1 fibers, 2 fragments (1 fibers in pieces)") &&
+                             Contains("1 exits of") && Contains("are of fibers no frame shows"));
+    const auto summary = fnz::test::readCsv(out / "fragmentSummary.csv");
+    REQUIRE(summary.size() == 2);
+    CHECK(summary[0].at("population") == "entering");
+    CHECK(num(summary[0], "fibers") == 2);
+    CHECK(num(summary[0], "numberMeanLength") == Approx(7 * s + 2 * a).epsilon(1e-8));
+    CHECK(summary[1].at("population") == "leaving");
+    CHECK(num(summary[1], "fragments") == 2);
+    CHECK(num(summary[1], "numberMeanLength") == Approx(3 * s + 2 * a).epsilon(1e-8)); // two halves of 4
+    const auto breaks = fnz::test::readCsv(out / "bondBreaks.csv");
+    REQUIRE(breaks.size() == 1);
+    CHECK(num(breaks[0], "time") == Approx(0.3));
+    CHECK(num(breaks[0], "previousTime") == Approx(0.2));
+    CHECK(num(breaks[0], "sphereA") == 3);
+    CHECK(num(breaks[0], "z") == Approx(4e-3 - 2.4e-3 + 3.5 * s).epsilon(1e-9)); // the cone
+    const auto lengths = fnz::test::readCsv(out / "fragmentLengths.csv");
+    CHECK(lengths.size() == 16); // two populations x 8 bins
+    // Bending of straight fibers over the steady frames 1-4: 0 in every sample (barrel: fiber 2 in 4 frames,
+    // fiber 1 in frames 1 and 2; cone: fiber 1's two halves in frames 3 and 4).
+    for (const auto& row : fnz::test::readCsv(out / "bending.csv"))
+        if (row.at("region") == "barrel" || row.at("region") == "cone") {
+            CHECK(num(row, "frames") == 4);
+            CHECK(num(row, "samples") == (row.at("region") == "barrel" ? 6 : 4));
+            CHECK(num(row, "meanDeviation") < 1e-12);
+        }
+    for (const char* f : {"bendingHistogram.csv", "brokenBonds.csv", "fiberFragments.csv"}) CHECK(fs::exists(out / f));
+
+    // The same frames without bonds (rigid fibers): a notice, and the tables of the run before removed.
+    write(false);
+    r = fnz::test::run(cmd);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.output, Contains("fiberPost: elastic fiber analyses skipped") && Contains("carry no bonds"));
+    for (const char* f : {"bending.csv", "fragmentSummary.csv", "bondBreaks.csv", "fiberFragments.csv"})
+        CHECK_FALSE(fs::exists(out / f));
 }

@@ -554,6 +554,9 @@ TEST_CASE("nozzle scene input errors name the file and entry", "[postproc][nozzl
     fails("wallLoad { axialBins 0; }\n", {"wallLoad/axialBins"});
     fails("wallLoad { axialBins 2.5; }\n", {"wallLoad/axialBins", "expected an integer from 1 to 10000"});
     fails("wallLoad { slabs 3; }\n", {"unknown entry 'wallLoad/slabs'"});
+    fails("fragments { lengthBins 0; }\n", {"fragments/lengthBins"});
+    fails("fragments { lengthBins 2.5; }\n", {"fragments/lengthBins", "expected an integer from 1 to 10000"});
+    fails("fragments { bins 3; }\n", {"unknown entry 'fragments/bins'"});
 }
 
 namespace {
