@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace fnz::dem {
 
@@ -124,16 +125,34 @@ void updateFiberObservables(ParticleStore& s, double bentTolerance)
         for (int k = 0; k < count; ++k) c += sp.x[first + k];
         f.centroid[n] = c / count;
         const Vector3d a = ringCentroid(0), e = ringCentroid(rings - 1);
-        const double length = (e - a).norm();
-        f.p[n] = (e - a) / length;
-        double offAxis = 0.0;
-        for (int ring = 1; ring + 1 < rings; ++ring) {
-            const Vector3d d = ringCentroid(ring) - a;
-            offAxis = std::max(offAxis, (d - d.dot(f.p[n]) * f.p[n]).norm());
-        }
-        int state = offAxis > bentTolerance * length ? fiberBent : 0;
+        f.p[n] = (e - a) / (e - a).norm();
+        int state = 0;
         for (int k = f.firstBond[n]; k < f.firstBond[n] + f.bondCount[n]; ++k)
             if (s.bonds.broken[k]) state |= fiberBroken;
+        // Pieces: runs of rings joined by an intact bond between consecutive rings (an intact fiber is one).
+        // Bent: a ring centroid farther than bentTolerance x the piece's length off its end-to-end line, so
+        // the pieces of a broken fiber drifting apart are no bending.
+        std::vector<unsigned char> joined; // empty: all joined
+        if (state & fiberBroken) {
+            joined.assign(static_cast<std::size_t>(std::max(rings - 1, 0)), 0);
+            for (int k = f.firstBond[n]; k < f.firstBond[n] + f.bondCount[n]; ++k) {
+                if (s.bonds.broken[k]) continue;
+                const int ri = (s.bonds.i[k] - first) / m, rj = (s.bonds.j[k] - first) / m;
+                if (std::abs(ri - rj) == 1) joined[static_cast<std::size_t>(std::min(ri, rj))] = 1;
+            }
+        }
+        for (int r0 = 0; r0 < rings;) {
+            int r1 = r0;
+            while (r1 + 1 < rings && (joined.empty() || joined[static_cast<std::size_t>(r1)])) ++r1;
+            const Vector3d pa = ringCentroid(r0), pe = ringCentroid(r1);
+            const double length = (pe - pa).norm();
+            const Vector3d axis = length > 0.0 ? Vector3d((pe - pa) / length) : Vector3d::Zero();
+            for (int ring = r0 + 1; ring < r1; ++ring) {
+                const Vector3d d = ringCentroid(ring) - pa;
+                if ((d - d.dot(axis) * axis).norm() > bentTolerance * length) state |= fiberBent;
+            }
+            r0 = r1 + 1;
+        }
         f.state[n] = state;
     });
 }

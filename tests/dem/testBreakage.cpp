@@ -1,6 +1,8 @@
 // A fiber held aligned in uniaxial extension: the drag tension profile (derived in the test) breaks the
-// middle bond when it first exceeds the tensile strength; broken bonds never re-form.
+// middle bond when it first exceeds the tensile strength; broken bonds never re-form. The bent flag of a
+// broken fiber judges its pieces, not the gap between them.
 #include "DemTestSupport.h"
+#include "SceneBuilder.h"
 
 #include <catch2/catch.hpp>
 
@@ -75,4 +77,40 @@ TEST_CASE("drag tension breaks the middle of a fiber in extension when it exceed
         for (int n = 0; n < 100; ++n) e.step();
         for (int b : broken) CHECK(e.store().bonds.broken[b] == 1);
     }
+}
+
+TEST_CASE("a broken fiber is flagged bent only when one of its pieces bends", "[dem][breakage]")
+{
+    // A 12-sphere elastic chain along z; its store copied and posed by hand: the flags come from positions
+    // and bond states alone (updateFiberObservables), checked against the geometry set here.
+    Engine e(fnz::test::sceneFromText(pullScene(Pull{"chain", 12, 1}, 1e9, 1e-4)));
+    const double s = 3.5e-6, tolerance = 0.01;
+    ParticleStore store = e.store();
+    REQUIRE(store.bonds.size() == 11);
+    auto place = [&](const std::vector<Eigen::Vector3d>& x) {
+        for (int k = 0; k < 12; ++k) store.spheres.x[k] = x[static_cast<std::size_t>(k)];
+        updateFiberObservables(store, tolerance);
+        return store.fibers.state[0];
+    };
+    // Two straight pieces of 6 spheres at a right angle (an L), joined only through the bond between
+    // spheres 5 and 6.
+    std::vector<Eigen::Vector3d> ell(12);
+    for (int k = 0; k < 6; ++k) ell[k] = Eigen::Vector3d(0, 0, k * s);
+    for (int k = 6; k < 12; ++k) ell[k] = Eigen::Vector3d((k - 5) * s, 0, 5 * s);
+    int broken = -1;
+    for (std::size_t b = 0; b < store.bonds.size(); ++b)
+        if (std::min(store.bonds.i[b], store.bonds.j[b]) == 5 && std::max(store.bonds.i[b], store.bonds.j[b]) == 6) broken = int(b);
+    REQUIRE(broken >= 0);
+    // Intact, the L is one bent fiber.
+    CHECK(place(ell) == fiberBent);
+    // Broken there, it is two straight pieces: broken, not bent.
+    store.bonds.broken[static_cast<std::size_t>(broken)] = 1;
+    CHECK(place(ell) == fiberBroken);
+    // A piece bent by twice the tolerance of its length (its middle sphere off its end-to-end line): bent.
+    std::vector<Eigen::Vector3d> kinked = ell;
+    kinked[2].x() += 2.0 * tolerance * 5 * s;
+    CHECK(place(kinked) == (fiberBroken | fiberBent));
+    // Half the tolerance: not.
+    kinked[2].x() = ell[2].x() + 0.5 * tolerance * 5 * s;
+    CHECK(place(kinked) == fiberBroken);
 }
