@@ -1,5 +1,7 @@
 // meshBench: reader, locator build and query throughput on an OpenFOAM mesh (not a test).
-//   meshBench -case DIR [-particles N] [-steps K] [-order random|cell] [-repeat R]
+//   meshBench -case DIR [-particles N] [-steps K] [-order random|cell] [-repeat R] [-scheme NAME|all]
+// Every timed line is the median of R repetitions; -scheme limits the query lines to one scheme
+// (default all four); the two-thread lines use the scheme given, else the default scheme.
 // The velocity is an in-memory field (U = (0 0 -1) m/s in every cell, no-slip walls, the same
 // on other patches): query cost does not depend on the values, and no solver run is needed.
 #include "FlowSampler.h"
@@ -111,7 +113,7 @@ double median(std::vector<double> v)
 int main(int argc, char** argv)
 {
     try {
-        std::string caseDir, order = "random";
+        std::string caseDir, order = "random", schemeArg = "all";
         int nParticles = 100000, steps = 20, repeat = 1;
         for (int i = 1; i + 1 < argc; i += 2) {
             const std::string a = argv[i];
@@ -120,10 +122,16 @@ int main(int argc, char** argv)
             else if (a == "-steps") steps = std::stoi(argv[i + 1]);
             else if (a == "-order") order = argv[i + 1];
             else if (a == "-repeat") repeat = std::max(1, std::stoi(argv[i + 1]));
-            else throw fnz::InputError("unknown option '" + a + "' (expected -case, -particles, -steps, -order, -repeat)");
+            else if (a == "-scheme") schemeArg = argv[i + 1];
+            else throw fnz::InputError("unknown option '" + a +
+                                       "' (expected -case, -particles, -steps, -order, -repeat, -scheme)");
         }
         if (caseDir.empty() || (order != "random" && order != "cell"))
-            throw fnz::InputError("usage: meshBench -case DIR [-particles N] [-steps K] [-order random|cell] [-repeat R]");
+            throw fnz::InputError(
+                "usage: meshBench -case DIR [-particles N] [-steps K] [-order random|cell] [-repeat R] [-scheme NAME|all]");
+        std::vector<Scheme> schemes = {Scheme::cell, Scheme::cellPoint, Scheme::cellLinear, Scheme::leastSquaresCellPoint};
+        if (schemeArg != "all") schemes = {schemeFromName(schemeArg, "-scheme")};
+        const Scheme threadScheme = schemeArg == "all" ? defaultScheme : schemes[0];
 
         const double rss0 = residentMB();
         auto t0 = Clock::now();
@@ -202,7 +210,7 @@ int main(int argc, char** argv)
                     double(totalSteps) / double(walks), 100.0 * double(stay) / double(walks),
                     100.0 * double(gaveUp) / double(walks), 100.0 * double(outside) / double(walks));
 
-        for (Scheme s : {Scheme::cell, Scheme::cellPoint, Scheme::cellLinear, Scheme::leastSquaresCellPoint}) {
+        for (Scheme s : schemes) {
             const FlowSampler fs(locator, mesh, U, s);
             std::vector<double> single, batch;
             for (int r = 0; r < repeat; ++r) {
@@ -215,20 +223,29 @@ int main(int argc, char** argv)
                         schemeName(s), median(single), nParticles, steps);
             std::printf("hinted batch       + %-21s: %.3g queries/s (1 thread)\n", schemeName(s), median(batch));
         }
-        p.reset();
-        double rates[2] = {0, 0};
-        std::thread a([&] { rates[0] = streamlines(sampler, quarterCell, p, 0, 2, steps); });
-        std::thread b([&] { rates[1] = streamlines(sampler, quarterCell, p, 1, 2, steps); });
-        a.join();
-        b.join();
-        std::printf("hinted streamlines + cellPoint: %.3g queries/s (2 threads together)\n", rates[0] + rates[1]);
-        p.reset();
-        const std::size_t half = p.x.size() / 2;
-        std::thread c([&] { rates[0] = streamlinesBatch(sampler, quarterCell, p, 0, half, steps); });
-        std::thread d([&] { rates[1] = streamlinesBatch(sampler, quarterCell, p, half, p.x.size(), steps); });
-        c.join();
-        d.join();
-        std::printf("hinted batch       + cellPoint: %.3g queries/s (2 threads together)\n", rates[0] + rates[1]);
+        // Two threads on the two halves (interleaved for the single queries, contiguous for the batch).
+        const FlowSampler threaded(locator, mesh, U, threadScheme);
+        std::vector<double> single2, batch2;
+        for (int r = 0; r < repeat; ++r) {
+            p.reset();
+            double rates[2] = {0, 0};
+            std::thread a([&] { rates[0] = streamlines(threaded, quarterCell, p, 0, 2, steps); });
+            std::thread b([&] { rates[1] = streamlines(threaded, quarterCell, p, 1, 2, steps); });
+            a.join();
+            b.join();
+            single2.push_back(rates[0] + rates[1]);
+            p.reset();
+            const std::size_t half = p.x.size() / 2;
+            std::thread c([&] { rates[0] = streamlinesBatch(threaded, quarterCell, p, 0, half, steps); });
+            std::thread d([&] { rates[1] = streamlinesBatch(threaded, quarterCell, p, half, p.x.size(), steps); });
+            c.join();
+            d.join();
+            batch2.push_back(rates[0] + rates[1]);
+        }
+        std::printf("hinted streamlines + %-21s: %.3g queries/s (2 threads together)\n", schemeName(threadScheme),
+                    median(single2));
+        std::printf("hinted batch       + %-21s: %.3g queries/s (2 threads together)\n", schemeName(threadScheme),
+                    median(batch2));
         std::printf("(checksum %.6g)\n", sink);
         return 0;
     } catch (const std::exception& e) {
