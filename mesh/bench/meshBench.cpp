@@ -17,6 +17,7 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <time.h>
 #include <unistd.h>
 #include <vector>
 
@@ -26,6 +27,20 @@ using namespace fnz::mesh;
 using Clock = std::chrono::steady_clock;
 
 double seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU time of the calling thread: on a shared machine the wall-clock rate is the CPU share times
+// the speed, the rate per CPU-second is the speed alone (what a core does when it is ours).
+double threadSeconds()
+{
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Queries per second of wall-clock time and per second of the thread's CPU time.
+struct Rate {
+    double wall = 0.0, cpu = 0.0;
+};
 
 double residentMB()
 {
@@ -73,39 +88,88 @@ void advance(const FlowSampler::Sample& r, const std::vector<double>& quarterCel
     }
 }
 
-// Particles [first, size) with stride `stride`, one query each per step. Returns queries/s.
-double streamlines(const FlowSampler& s, const std::vector<double>& quarterCell, Particles& p, std::size_t first,
-                   std::size_t stride, int steps)
+// Particles [first, size) with stride `stride`, one query each per step.
+Rate streamlines(const FlowSampler& s, const std::vector<double>& quarterCell, Particles& p, std::size_t first,
+                 std::size_t stride, int steps)
 {
     const auto t0 = Clock::now();
+    const double c0 = threadSeconds();
     std::size_t queries = 0;
     for (int k = 0; k < steps; ++k)
         for (std::size_t i = first; i < p.x.size(); i += stride) {
             advance(s.sample(p.x[i], p.hint[i]), quarterCell, p, i);
             ++queries;
         }
-    return static_cast<double>(queries) / seconds(t0);
+    const double wall = seconds(t0), cpu = threadSeconds() - c0;
+    return {static_cast<double>(queries) / wall, static_cast<double>(queries) / cpu};
 }
 
 // The same particles and steps through the batch call (all particles of [lo, hi) per step).
-double streamlinesBatch(const FlowSampler& s, const std::vector<double>& quarterCell, Particles& p, std::size_t lo,
-                        std::size_t hi, int steps)
+Rate streamlinesBatch(const FlowSampler& s, const std::vector<double>& quarterCell, Particles& p, std::size_t lo,
+                      std::size_t hi, int steps)
 {
     std::vector<FlowSampler::Sample> out(hi - lo);
     const std::span<const Eigen::Vector3d> x(p.x.data() + lo, hi - lo);
     const std::span<int> hint(p.hint.data() + lo, hi - lo);
     const auto t0 = Clock::now();
+    const double c0 = threadSeconds();
     for (int k = 0; k < steps; ++k) {
         s.sample(x, hint, out);
         for (std::size_t i = lo; i < hi; ++i) advance(out[i - lo], quarterCell, p, i);
     }
-    return static_cast<double>((hi - lo) * static_cast<std::size_t>(steps)) / seconds(t0);
+    const double queries = static_cast<double>((hi - lo) * static_cast<std::size_t>(steps));
+    const double wall = seconds(t0), cpu = threadSeconds() - c0;
+    return {queries / wall, queries / cpu};
+}
+
+// Medians of the wall-clock and of the CPU-time rates (of the sums over threads: `together`).
+struct Rates {
+    std::vector<double> wall, cpu;
+    void add(Rate r) { wall.push_back(r.wall), cpu.push_back(r.cpu); }
+};
+
+// The machine's memory latency: random dependent loads through a 256 MiB array (a cyclic
+// permutation of its 64-byte lines), one chain and 8 independent chains at once. A query whose
+// records are not cached waits at least one such latency per dependent step (the hint's walk
+// record, then the vertex and field records it names).
+void memoryLatency()
+{
+    constexpr std::size_t lines = (std::size_t{256} << 20) / 64, loads = 2000000;
+    struct alignas(64) Line {
+        std::size_t next;
+    };
+    std::vector<Line> a(lines);
+    std::vector<std::size_t> order(lines);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::shuffle(order.begin(), order.end(), std::mt19937_64(5));
+    for (std::size_t i = 0; i < lines; ++i) a[order[i]].next = order[(i + 1) % lines];
+    double ns[2] = {0, 0};
+    std::size_t sink = 0;
+    for (int variant = 0; variant < 2; ++variant) {
+        const int chains = variant == 0 ? 1 : 8;
+        std::size_t at[8];
+        for (int c = 0; c < chains; ++c) at[c] = order[static_cast<std::size_t>(c) * (lines / 8)];
+        const double c0 = threadSeconds();
+        for (std::size_t k = 0; k < loads / static_cast<std::size_t>(chains); ++k)
+            for (int c = 0; c < chains; ++c) at[c] = a[at[c]].next;
+        ns[variant] = 1e9 * (threadSeconds() - c0) / static_cast<double>(loads);
+        for (int c = 0; c < chains; ++c) sink += at[c];
+    }
+    std::printf("memory latency (random lines of 256 MiB, CPU time): %.0f ns per dependent load; %.0f ns per load "
+                "with 8 chains at once (%zu)\n",
+                ns[0], ns[1], sink % 2);
 }
 
 double median(std::vector<double> v)
 {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
+}
+
+void report(const char* kind, Scheme s, const Rates& r, const std::string& what)
+{
+    std::printf("hinted %-11s + %-21s: %.3g queries/s (%s); %.3g per CPU-second\n", kind, schemeName(s),
+                median(r.wall), what.c_str(), median(r.cpu));
 }
 
 } // namespace
@@ -190,6 +254,7 @@ int main(int argc, char** argv)
                     locator->nUnfilteredTets());
         std::printf("sampler build (U)      %8.3f s  (point values, least-squares gradients)\n", tSampler);
         std::printf("global search + cellPoint: %.3g queries/s (1 thread, %zu points)\n", globalRate, p.seed.size());
+        memoryLatency();
 
         // Walk statistics of the same workload (untimed).
         p.reset();
@@ -212,40 +277,39 @@ int main(int argc, char** argv)
 
         for (Scheme s : schemes) {
             const FlowSampler fs(locator, mesh, U, s);
-            std::vector<double> single, batch;
+            Rates single, batch;
             for (int r = 0; r < repeat; ++r) {
                 p.reset();
-                single.push_back(streamlines(fs, quarterCell, p, 0, 1, steps));
+                single.add(streamlines(fs, quarterCell, p, 0, 1, steps));
                 p.reset();
-                batch.push_back(streamlinesBatch(fs, quarterCell, p, 0, p.x.size(), steps));
+                batch.add(streamlinesBatch(fs, quarterCell, p, 0, p.x.size(), steps));
             }
-            std::printf("hinted streamlines + %-21s: %.3g queries/s (1 thread, %d particles x %d steps)\n",
-                        schemeName(s), median(single), nParticles, steps);
-            std::printf("hinted batch       + %-21s: %.3g queries/s (1 thread)\n", schemeName(s), median(batch));
+            report("streamlines", s, single,
+                   "1 thread, " + std::to_string(nParticles) + " particles x " + std::to_string(steps) + " steps");
+            report("batch", s, batch, "1 thread");
         }
-        // Two threads on the two halves (interleaved for the single queries, contiguous for the batch).
+        // Two threads on the two halves (interleaved for the single queries, contiguous for the
+        // batch); the CPU-time rate is the sum of the two threads' rates.
         const FlowSampler threaded(locator, mesh, U, threadScheme);
-        std::vector<double> single2, batch2;
+        Rates single2, batch2;
         for (int r = 0; r < repeat; ++r) {
             p.reset();
-            double rates[2] = {0, 0};
+            Rate rates[2];
             std::thread a([&] { rates[0] = streamlines(threaded, quarterCell, p, 0, 2, steps); });
             std::thread b([&] { rates[1] = streamlines(threaded, quarterCell, p, 1, 2, steps); });
             a.join();
             b.join();
-            single2.push_back(rates[0] + rates[1]);
+            single2.add({rates[0].wall + rates[1].wall, rates[0].cpu + rates[1].cpu});
             p.reset();
             const std::size_t half = p.x.size() / 2;
             std::thread c([&] { rates[0] = streamlinesBatch(threaded, quarterCell, p, 0, half, steps); });
             std::thread d([&] { rates[1] = streamlinesBatch(threaded, quarterCell, p, half, p.x.size(), steps); });
             c.join();
             d.join();
-            batch2.push_back(rates[0] + rates[1]);
+            batch2.add({rates[0].wall + rates[1].wall, rates[0].cpu + rates[1].cpu});
         }
-        std::printf("hinted streamlines + %-21s: %.3g queries/s (2 threads together)\n", schemeName(threadScheme),
-                    median(single2));
-        std::printf("hinted batch       + %-21s: %.3g queries/s (2 threads together)\n", schemeName(threadScheme),
-                    median(batch2));
+        report("streamlines", threadScheme, single2, "2 threads together");
+        report("batch", threadScheme, batch2, "2 threads together");
         std::printf("(checksum %.6g)\n", sink);
         return 0;
     } catch (const std::exception& e) {

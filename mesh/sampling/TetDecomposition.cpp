@@ -56,7 +56,12 @@ TetDecomposition::TetDecomposition(const PolyMesh& mesh) : points_(mesh.points()
 {
     const int nF = mesh.nFaces();
     faceBase_.resize(static_cast<std::size_t>(nF));
-    for (int f = 0; f < nF; ++f) faceBase_[f] = tetBasePoint(mesh, f);
+    std::size_t nTets = 0;
+    for (int f = 0; f < nF; ++f) {
+        faceBase_[f] = tetBasePoint(mesh, f);
+        nTets += (mesh.face(f).size() - 2) * (f < mesh.nInternalFaces() ? 2 : 1);
+    }
+    tets_.reserve(nTets);
 
     // Tets cell by cell, face by face in cellFaces order; remember where each face side starts.
     std::vector<int> ownerStart(static_cast<std::size_t>(nF), -1), neighbourStart(static_cast<std::size_t>(nF), -1);
@@ -66,7 +71,7 @@ TetDecomposition::TetDecomposition(const PolyMesh& mesh) : points_(mesh.points()
             const bool own = mesh.owner()[f] == c;
             (own ? ownerStart : neighbourStart)[f] = static_cast<int>(tets_.size());
             for (const auto& t : fanTriangles(mesh.face(f), faceBase_[f])) {
-                Tet tet{c, own ? t : std::array<int, 3>{t[0], t[2], t[1]}, {-1, -1, -1, -1}};
+                Tet tet{c, own ? t : std::array<int, 3>{t[0], t[2], t[1]}};
                 if (orient(centres_[c], points_[tet.p[0]], points_[tet.p[1]], points_[tet.p[2]]) <= 0.0) ++nInverted_;
                 tets_.push_back(tet);
             }
@@ -75,14 +80,15 @@ TetDecomposition::TetDecomposition(const PolyMesh& mesh) : points_(mesh.points()
     }
 
     // Across the mesh face (facet opposite the centre): same fan triangle, other side.
+    neighbours_.assign(tets_.size(), TetNeighbours{-1, -1, -1, -1});
     for (int f = 0; f < nF; ++f) {
         const int nTri = static_cast<int>(mesh.face(f).size()) - 2;
         for (int i = 0; i < nTri; ++i) {
             if (f < mesh.nInternalFaces()) {
-                tets_[ownerStart[f] + i].nb[0] = neighbourStart[f] + i;
-                tets_[neighbourStart[f] + i].nb[0] = ownerStart[f] + i;
+                neighbours_[ownerStart[f] + i][0] = neighbourStart[f] + i;
+                neighbours_[neighbourStart[f] + i][0] = ownerStart[f] + i;
             } else {
-                tets_[ownerStart[f] + i].nb[0] = boundaryFacet(f);
+                neighbours_[ownerStart[f] + i][0] = boundaryFacet(f);
             }
         }
     }
@@ -107,8 +113,8 @@ TetDecomposition::TetDecomposition(const PolyMesh& mesh) : points_(mesh.points()
             const bool pairPrev = i > 0 && uses[i - 1].key == uses[i].key;
             const bool pairNext = i + 1 < uses.size() && uses[i + 1].key == uses[i].key;
             if (pairNext && !pairPrev && !(i + 2 < uses.size() && uses[i + 2].key == uses[i].key)) {
-                tets_[uses[i].tet].nb[uses[i].vertex] = uses[i + 1].tet;
-                tets_[uses[i + 1].tet].nb[uses[i + 1].vertex] = uses[i].tet;
+                neighbours_[uses[i].tet][uses[i].vertex] = uses[i + 1].tet;
+                neighbours_[uses[i + 1].tet][uses[i + 1].vertex] = uses[i].tet;
             }
         }
     }
@@ -116,7 +122,7 @@ TetDecomposition::TetDecomposition(const PolyMesh& mesh) : points_(mesh.points()
 
 std::size_t TetDecomposition::memoryBytes() const
 {
-    return tets_.capacity() * sizeof(Tet) + (points_.capacity() + centres_.capacity()) * sizeof(Eigen::Vector3d) +
+    return tets_.capacity() * sizeof(Tet) + neighbours_.capacity() * sizeof(TetNeighbours) + (points_.capacity() + centres_.capacity()) * sizeof(Eigen::Vector3d) +
            (cellTetStart_.capacity() + faceBase_.capacity()) * sizeof(int);
 }
 

@@ -13,15 +13,17 @@
 
 namespace fnz::mesh {
 
-// Tet t = (centre of `cell`, points[p[0]], points[p[1]], points[p[2]]), positively oriented.
-// nb[k] is the tet across the facet opposite vertex k (vertex 0 = cell centre): nb[0] lies in
-// the neighbouring cell, or is boundaryFacet(f) for mesh boundary face f; nb[1..3] are tets of
-// the same cell (-1 only if the cell surface is not closed).
+// Tet t = (centre of `cell`, points[p[0]], points[p[1]], points[p[2]]), positively oriented
+// (16 bytes: what locating and interpolating read once the walk has found the tet).
 struct Tet {
     int cell;
     std::array<int, 3> p;
-    std::array<int, 4> nb;
 };
+
+// neighbours()[t][k] is the tet across the facet opposite vertex k of tet t (vertex 0 = cell
+// centre): [0] lies in the neighbouring cell, or is boundaryFacet(f) for mesh boundary face f;
+// [1..3] are tets of the same cell (-1 only if the cell surface is not closed).
+using TetNeighbours = std::array<int, 4>;
 
 // OpenFOAM's base point rule (polyMeshTetDecomposition::findSharedBasePoint): the first face
 // point from which every fan tet on both sides of face f has positive volume, else the best.
@@ -38,6 +40,9 @@ public:
     explicit TetDecomposition(const PolyMesh& mesh);
 
     const std::vector<Tet>& tets() const { return tets_; }
+    // Empty after releaseNeighbours() (TetLocator keeps them in its walk records instead).
+    const std::vector<TetNeighbours>& neighbours() const { return neighbours_; }
+    void releaseNeighbours() { std::vector<TetNeighbours>().swap(neighbours_); }
     const std::vector<Eigen::Vector3d>& points() const { return points_; }
     const std::vector<Eigen::Vector3d>& cellCentres() const { return centres_; }
     int nCells() const { return static_cast<int>(centres_.size()); }
@@ -52,6 +57,7 @@ public:
 
 private:
     std::vector<Tet> tets_;
+    std::vector<TetNeighbours> neighbours_;
     std::vector<Eigen::Vector3d> points_;
     std::vector<Eigen::Vector3d> centres_;
     std::vector<int> cellTetStart_;

@@ -41,9 +41,8 @@ TetFilter::TetFilter(const TetDecomposition& d)
     const bool usable = std::isfinite(halfSize_) && halfSize_ < maxFilterReach;
     reach_ = usable ? std::nextafter(static_cast<float>(halfSize_), FLT_MAX) : 0.0f;
 
-    // Weight k = g_k . (x - c) + [k == 0] (the centre c is vertex 0), so at the origin
-    // c_k[3] = [k == 0] - g_k . (c - origin) and |c_k[3]| <= 1 + |g_k|_1 reach <= 3 |g_k|_1 reach
-    // (a tet inside the box is at most 2 reach high: |g_k| >= 1/(2 reach)).
+    // Weight k = 1..3 is g_k . (x - c) (the centre c is vertex 0), so at the origin
+    // c_k[3] = -g_k . (c - origin) and |c_k[3]| <= |g_k|_1 reach <= 3 |g_k|_1 reach.
     const float nan = std::numeric_limits<float>::quiet_NaN();
     tets_.resize(d.tets().size());
     for (std::size_t t = 0; t < tets_.size(); ++t) {
@@ -56,19 +55,20 @@ TetFilter::TetFilter(const TetDecomposition& d)
         bool ok = usable && det > 0.0 && std::isfinite(det) && edges <= maxConditioning * det;
         Eigen::Vector3d g[4];
         g[1] = e2.cross(e3) / det, g[2] = e3.cross(e1) / det, g[3] = e1.cross(e2) / det;
-        g[0] = -(g[1] + g[2] + g[3]);
-        for (int k = 0; k < 4 && ok; ++k) {
-            const double offset = (k == 0 ? 1.0 : 0.0) - g[k].dot(c - origin_);
+        for (int k = 1; k < 4 && ok; ++k) {
+            const double offset = -g[k].dot(c - origin_);
             for (int j = 0; j < 4; ++j) {
                 const double v = j < 3 ? g[k][j] : offset;
                 ok = ok && representable(v);
-                if (ok) r.c[j][k] = static_cast<float>(v);
+                if (ok) r.c[j][k - 1] = static_cast<float>(v);
             }
         }
         if (!ok) {
-            for (auto& column : r.c) column.setConstant(nan);
+            for (auto& row : r.c)
+                for (float& v : row) v = nan;
             ++nUnfiltered_;
         }
+        r.nb = d.neighbours()[t];
     }
 }
 

@@ -1,6 +1,7 @@
-// Fast filter of the point-in-tet test for the walk: the four barycentric weights of a tet as a
-// float affine map (64 bytes, one cache line, evaluated 4-wide) decide the sign of each weight
-// when an a-priori rounding bound allows; the rare uncertain cases go to ExactTetTest.
+// The walk's record of a tet, one cache line: barycentric weights 1..3 as a float affine map and
+// the four neighbour tets. The weights (weight 0 = 1 - the others) decide the sign of each weight
+// when an a-priori rounding bound allows; the rare uncertain cases go to ExactTetTest. A walk step
+// reads this line only.
 #pragma once
 
 #include "TetDecomposition.h"
@@ -12,18 +13,22 @@
 
 namespace fnz::mesh {
 
-// Weights 0..3 of a tet at x: w = c[0] dx + c[1] dy + c[2] dz + c[3], (dx, dy, dz) = x - origin,
-// lane k = weight k (0 = cell centre). All NaN for tets that are inverted or too ill-conditioned
-// for the bound, so every query in them is uncertain.
+// Weights 1..3 of a tet at x: w[k] = c[0][k] dx + c[1][k] dy + c[2][k] dz + c[3][k], (dx, dy, dz)
+// = x - origin, lane k = weight k + 1 (weight 0, of the cell centre, is 1 - w[0] - w[1] - w[2]).
+// All NaN for tets that are inverted or too ill-conditioned for the bound, so every query in them
+// is uncertain. nb = TetDecomposition::neighbours() of the tet.
 struct alignas(64) FilterTet {
-    Eigen::Array4f c[4];
+    float c[4][3];
+    TetNeighbours nb;
 };
+static_assert(sizeof(FilterTet) == 64);
 
 class TetFilter {
 public:
     static constexpr int inside = -1;   // x is strictly inside the tet
     static constexpr int uncertain = 4; // no weight certainly negative, some too close to 0
 
+    // Needs d.neighbours() (not yet released).
     explicit TetFilter(const TetDecomposition& d);
 
     // inside, uncertain, or a facet 0..3 whose weight is certainly negative (the most negative).
@@ -34,14 +39,22 @@ public:
         const float d0 = static_cast<float>(x.x() - origin_.x());
         const float d1 = static_cast<float>(x.y() - origin_.y());
         const float d2 = static_cast<float>(x.z() - origin_.z());
-        // Error bound of lane k: the stored numbers and d are within 2^-24 (relative) of their
-        // double values (3 errors) and the evaluation rounds 6 times, each error below
-        // 2^-24 |c_k|_1 dn (|c_k[3]| <= 3 |c_k|_1 reach, see the constructor); 2^-19 is 3.5x
-        // the sum and also covers the bound's own rounding and the double inverse's error
-        // (conditioning checked at build).
+        // Error bound of weight k = 1..3: the stored numbers and d are within 2^-24 (relative) of
+        // their double values (3 errors) and the evaluation rounds 6 times, each error below
+        // 2^-24 |c_k|_1 dn (|c_k[3]| <= 3 |c_k|_1 reach, see the constructor); 2^-19 is 3.5x the
+        // sum and also covers the bound's own rounding and the double inverse's error
+        // (conditioning checked at build). Weight 0 = 1 - w1 - w2 - w3 carries their three errors
+        // and three roundings below 2^-24 (1 + |w1| + |w2| + |w3|) each: 2^-21 of that sum covers
+        // them and the rounding of the bound.
         const float dn = std::max({std::abs(d0), std::abs(d1), std::abs(d2)}) + 3.0f * reach_;
-        const Eigen::Array4f w = r.c[0] * d0 + r.c[1] * d1 + r.c[2] * d2 + r.c[3];
-        const Eigen::Array4f m = (boundFactor * dn) * (r.c[0].abs() + r.c[1].abs() + r.c[2].abs());
+        float w[4], m[4];
+        for (int k = 0; k < 3; ++k) {
+            w[k + 1] = r.c[0][k] * d0 + r.c[1][k] * d1 + r.c[2][k] * d2 + r.c[3][k];
+            m[k + 1] = (boundFactor * dn) * (std::abs(r.c[0][k]) + std::abs(r.c[1][k]) + std::abs(r.c[2][k]));
+        }
+        w[0] = 1.0f - w[1] - w[2] - w[3];
+        m[0] = (m[1] + m[2] + m[3]) * (1.0f + 0x1p-20f) +
+               0x1p-21f * (1.0f + std::abs(w[1]) + std::abs(w[2]) + std::abs(w[3]));
         int worst = inside;
         float mostNegative = 0.0f;
         bool unsure = false;
@@ -52,6 +65,8 @@ public:
         }
         return worst != inside ? worst : (unsure ? uncertain : inside);
     }
+    // The tet across facet k of tet t (TetDecomposition::neighbours()), from the same cache line.
+    int neighbour(int t, int k) const { return tets_[static_cast<std::size_t>(t)].nb[k]; }
 
     // False when x lies outside the closed bounding box of the mesh (then in no tet).
     bool inBox(const Eigen::Vector3d& x) const { return (x - origin_).cwiseAbs().maxCoeff() <= halfSize_; }

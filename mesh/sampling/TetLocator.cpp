@@ -104,6 +104,7 @@ struct PointInCellTraversal {
 
 TetLocator::TetLocator(const PolyMesh& mesh) : tets_(mesh), filter_(std::make_unique<TetFilter>(tets_))
 {
+    tets_.releaseNeighbours(); // the walk reads them from its filter records
     std::vector<CGAL::Bbox_3> boxes(static_cast<std::size_t>(mesh.nCells()));
     const auto& x = mesh.points();
     for (int c = 0; c < mesh.nCells(); ++c) {
@@ -134,13 +135,13 @@ int TetLocator::walk(int t, const Eigen::Vector3d& x, int* steps) const
 {
     const ExactTetTest exact(tets_);
     for (int n = 0; t >= 0 && n < maxWalkSteps; ++n) {
-        __builtin_prefetch(&tets_.tets()[t]); // the topology location() reads if x is in t
+        __builtin_prefetch(&tets_.tets()[t]); // the vertices location() reads if x is in t
         const int k = decide(*filter_, exact, t, x);
         if (k < 0) {
             if (steps) *steps = n;
             return t;
         }
-        t = tets_.tets()[t].nb[k]; // negative: a boundary facet or an open cell surface
+        t = filter_->neighbour(t, k); // negative: a boundary facet or an open cell surface
     }
     return -1;
 }
@@ -222,10 +223,10 @@ void TetLocator::locateTets(std::span<const Eigen::Vector3d> x, std::span<int> h
                 const int k = decide(*filter_, exact, tet[j], x[first + j]);
                 if (k < 0) {
                     state[j] = found;
-                } else if (tets_.tets()[tet[j]].nb[k] < 0) {
+                } else if (filter_->neighbour(tet[j], k) < 0) {
                     state[j] = global;
                 } else {
-                    tet[j] = tets_.tets()[tet[j]].nb[k];
+                    tet[j] = filter_->neighbour(tet[j], k);
                     active[kept++] = static_cast<unsigned short>(j);
                 }
             }
