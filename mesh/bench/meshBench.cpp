@@ -276,7 +276,11 @@ int main(int argc, char** argv)
                     100.0 * double(gaveUp) / double(walks), 100.0 * double(outside) / double(walks));
 
         for (Scheme s : schemes) {
+            const double rssBefore = residentMB();
+            t0 = Clock::now();
             const FlowSampler fs(locator, mesh, U, s);
+            std::printf("sampler build (%s) %8.3f s  (+%.0f MB resident)\n", schemeName(s), seconds(t0),
+                        residentMB() - rssBefore);
             Rates single, batch;
             for (int r = 0; r < repeat; ++r) {
                 p.reset();

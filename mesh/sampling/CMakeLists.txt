@@ -8,6 +8,6 @@ add_library(fnz_locator TetDecomposition.cpp ExactTetTest.cpp TetFilter.cpp TetL
 target_include_directories(fnz_locator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fnz_locator PUBLIC fnz_polymesh Eigen3::Eigen PRIVATE CGAL::CGAL fnz_warnings)
 
-add_library(fnz_sampling Scheme.cpp LeastSquares.cpp FieldInterpolator.cpp FlowSampler.cpp)
+add_library(fnz_sampling Scheme.cpp LeastSquares.cpp FieldInterpolator.cpp VertexRecords.cpp FlowSampler.cpp)
 target_include_directories(fnz_sampling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fnz_sampling PUBLIC fnz_locator fnz_kinematics PRIVATE fnz_warnings)

@@ -18,7 +18,8 @@ FlowSampler::FlowSampler(const PolyMesh& mesh, const VolVectorField& U, Scheme s
 
 FlowSampler::FlowSampler(std::shared_ptr<const TetLocator> locator, const PolyMesh& mesh, const VolVectorField& U,
                          Scheme scheme)
-    : locator_(std::move(locator)), field_(mesh, locator_->decomposition(), U), scheme_(scheme)
+    : locator_(std::move(locator)), field_(mesh, locator_->decomposition(), U), scheme_(scheme),
+      vertices_(locator_->decomposition(), field_, scheme)
 {
 }
 
@@ -31,8 +32,11 @@ FlowSampler::Sample FlowSampler::evaluate(const TetLocation& at, const Eigen::Ve
 FlowSampler::Sample FlowSampler::sample(const Eigen::Vector3d& x, int& hint) const
 {
     const int t = locator_->locateTet(x, hint);
-    // The field values load while location() reads the geometry: one memory round trip.
-    if (t >= 0) field_.prefetch(scheme_, t, locator_->cellOf(t));
+    // All the records the interpolation reads load at once: one memory round trip.
+    if (t >= 0) {
+        if (needsWeights(scheme_)) vertices_.prefetch(locator_->decomposition().tets()[t]);
+        else field_.prefetch(scheme_, t, locator_->cellOf(t));
+    }
     return evaluate(t, x);
 }
 
@@ -50,20 +54,24 @@ void FlowSampler::sample(std::span<const Eigen::Vector3d> x, std::span<int> hint
         for (std::size_t i = 0; i < m; ++i) {
             if (i + ahead < m && tet[i + ahead] >= 0) loc.prefetchTet(tet[i + ahead]);
             if (const std::size_t j = i + ahead / 2; j < m && tet[j] >= 0) {
-                field_.prefetch(scheme_, tet[j], loc.cellOf(tet[j]));
-                if (needsWeights(scheme_)) loc.prefetchGeometry(tet[j]);
+                if (needsWeights(scheme_)) vertices_.prefetch(loc.decomposition().tets()[tet[j]]);
+                else field_.prefetch(scheme_, tet[j], loc.cellOf(tet[j]));
             }
             out[first + i] = evaluate(tet[i], x[first + i]);
         }
     }
 }
 
-// A point in tet t (or -1): the tet schemes need the weights, the others only the cell.
+// A point in tet t (or -1): the tet schemes interpolate the vertex records (what location() and
+// the interpolator would compute, bit for bit), the others need only the cell.
 FlowSampler::Sample FlowSampler::evaluate(int t, const Eigen::Vector3d& x) const
 {
     if (t < 0) return evaluate(TetLocation{}, x);
     if (!needsWeights(scheme_)) return evaluate(TetLocation{t, locator_->cellOf(t), {}, {}}, x);
-    return evaluate(locator_->location(t, x), x);
+    const Tet& tet = locator_->decomposition().tets()[t];
+    Sample s{true, tet.cell, {}, {}};
+    vertices_.interpolate(scheme_, tet, x, s.u, s.gradU);
+    return s;
 }
 
 ScalarSampler::ScalarSampler(std::shared_ptr<const TetLocator> locator, const PolyMesh& mesh,

@@ -5,6 +5,7 @@
 #include "FieldInterpolator.h"
 #include "Scheme.h"
 #include "TetLocator.h"
+#include "VertexRecords.h"
 
 #include <Eigen/Core>
 
@@ -50,6 +51,7 @@ private:
     std::shared_ptr<const TetLocator> locator_;
     FieldInterpolator<Eigen::Vector3d> field_;
     Scheme scheme_;
+    VertexRecords vertices_; // the hinted and batch queries of the tet schemes read these
 };
 
 // A scalar field (nu for shear-thinning melts, p) sampled with the same locator.

@@ -247,3 +247,58 @@ TEST_CASE("walk records: points on faces, edges and vertices land in the brute-f
     // and beyond) outside.
     CHECK(inside == 16 * 16 * 16);
 }
+
+TEST_CASE("vertex records: hinted and batch samples equal the interpolator at location(), bit for bit", "[mesh][sampler]")
+{
+    TempDir tmp("vertex-records");
+    BoxSpec spec;
+    spec.nx = 6, spec.ny = 5, spec.nz = 4, spec.skewed = true;
+    fnz::test::makeBoxCase(tmp.path(), spec);
+    const PolyMesh mesh0 = readPolyMesh(tmp.path());
+    std::vector<Eigen::Vector3d> internal;
+    for (const auto& c : mesh0.cellCentres())
+        internal.push_back(Eigen::Vector3d(c.x() * c.z() - 1.0, std::exp(0.2 * c.y()), c.x() - 2.0 * c.y() * c.y()));
+    fnz::test::writeVectorField(tmp / "0/U", "U", internal,
+                                {{"walls", "noSlip", {}}, {"inlet", "zeroGradient", {}}, {"outlet", "zeroGradient", {}}});
+    const PolyMesh mesh = readPolyMesh(tmp.path());
+    const VolVectorField U = readVolVectorField(tmp.path(), "0", "U", mesh);
+    auto locator = std::make_shared<const TetLocator>(mesh);
+    Eigen::Vector3d lo = mesh.points()[0], hi = lo;
+    for (const auto& p : mesh.points()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    std::mt19937 rng(47);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<Eigen::Vector3d> x;
+    for (int i = 0; i < 1000; ++i) x.push_back(lo + Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(hi - lo));
+    for (Scheme s : {Scheme::cellPoint, Scheme::leastSquaresCellPoint}) {
+        const FlowSampler sampler(locator, mesh, U, s);
+        std::vector<int> hints(x.size(), 0), batchHints(x.size(), 0);
+        std::vector<FlowSampler::Sample> batch(x.size());
+        sampler.sample(x, batchHints, batch);
+        int inside = 0, differs = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            const TetLocation at = locator->locate(x[i]);
+            // The interpolator's own functions at the locator's weights (the path of evaluate()).
+            const FlowSampler::Sample reference = sampler.evaluate(at, x[i]);
+            const FlowSampler::Sample hinted = sampler.sample(x[i], hints[i]);
+            REQUIRE(hinted.inside == at.inside());
+            REQUIRE(batch[i].inside == at.inside());
+            if (!at.inside()) continue;
+            ++inside;
+            CHECK(hinted.cell == at.cell);
+            CHECK(batch[i].cell == at.cell);
+            CHECK(hinted.u == reference.u);
+            CHECK(hinted.gradU == reference.gradU);
+            CHECK(batch[i].u == reference.u);
+            CHECK(batch[i].gradU == reference.gradU);
+            // The field is not linear: neighbouring tets interpolate differently, so equality
+            // above is not a coincidence of a trivial field.
+            int other = locator->decomposition().cellTetStart(at.cell) == at.tet ? at.tet + 1 : at.tet - 1;
+            const TetLocation elsewhere = locator->location(other, x[i]);
+            const Eigen::Vector3d uOther = sampler.interpolator().value(s, elsewhere, x[i]);
+            differs += (uOther - reference.u).norm() > 1e-9;
+        }
+        INFO(schemeName(s));
+        CHECK(inside > 400);
+        CHECK(differs > inside / 2);
+    }
+}
