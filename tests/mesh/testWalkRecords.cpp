@@ -14,11 +14,13 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <functional>
 #include <random>
 
 using namespace fnz::mesh;
 using fnz::test::BoxSpec;
 using fnz::test::TempDir;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -106,22 +108,29 @@ std::array<double, 4> solvedWeights(const TetDecomposition& d, int t, const Eige
     return {1.0 - l.sum(), l[0], l[1], l[2]};
 }
 
+// A skewed graded box with U = u(cell centre) in the cells, no-slip walls, zeroGradient elsewhere.
+// Any cell values will do for these tests (the references interpolate the interpolator's own
+// cell and point data): a smooth, non-linear field.
+void writeSmoothCase(const fs::path& dir, int nx, int ny, int nz, const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& u)
+{
+    BoxSpec spec;
+    spec.nx = nx, spec.ny = ny, spec.nz = nz, spec.skewed = true;
+    fnz::test::makeBoxCase(dir, spec);
+    std::vector<Eigen::Vector3d> internal;
+    const PolyMesh mesh = readPolyMesh(dir);
+    for (const auto& c : mesh.cellCentres()) internal.push_back(u(c));
+    fnz::test::writeVectorField(dir / "0/U", "U", internal,
+                                {{"walls", "noSlip", {}}, {"inlet", "zeroGradient", {}}, {"outlet", "zeroGradient", {}}});
+}
+
 } // namespace
 
 TEST_CASE("walk records: tets and interpolated values equal a brute-force search", "[mesh][locator][sampler]")
 {
     TempDir tmp("walk-records");
-    BoxSpec spec;
-    spec.nx = 5, spec.ny = 4, spec.nz = 6, spec.skewed = true;
-    fnz::test::makeBoxCase(tmp.path(), spec);
-    const PolyMesh mesh0 = readPolyMesh(tmp.path());
-    // Any cell values will do (the reference interpolates the interpolator's own cell and point
-    // data with independently computed weights): a smooth field with a varying gradient.
-    std::vector<Eigen::Vector3d> internal;
-    for (const auto& c : mesh0.cellCentres())
-        internal.push_back(Eigen::Vector3d(std::sin(c.x()) + c.z(), c.x() * c.y(), std::cos(c.y() - 0.3 * c.z())));
-    fnz::test::writeVectorField(tmp / "0/U", "U", internal,
-                                {{"walls", "noSlip", {}}, {"inlet", "zeroGradient", {}}, {"outlet", "zeroGradient", {}}});
+    writeSmoothCase(tmp.path(), 5, 4, 6, [](const Eigen::Vector3d& c) {
+        return Eigen::Vector3d(std::sin(c.x()) + c.z(), c.x() * c.y(), std::cos(c.y() - 0.3 * c.z()));
+    });
     const PolyMesh mesh = readPolyMesh(tmp.path());
     const VolVectorField U = readVolVectorField(tmp.path(), "0", "U", mesh);
     auto locator = std::make_shared<const TetLocator>(mesh);
@@ -251,15 +260,9 @@ TEST_CASE("walk records: points on faces, edges and vertices land in the brute-f
 TEST_CASE("vertex records: hinted and batch samples equal the interpolator at location(), bit for bit", "[mesh][sampler]")
 {
     TempDir tmp("vertex-records");
-    BoxSpec spec;
-    spec.nx = 6, spec.ny = 5, spec.nz = 4, spec.skewed = true;
-    fnz::test::makeBoxCase(tmp.path(), spec);
-    const PolyMesh mesh0 = readPolyMesh(tmp.path());
-    std::vector<Eigen::Vector3d> internal;
-    for (const auto& c : mesh0.cellCentres())
-        internal.push_back(Eigen::Vector3d(c.x() * c.z() - 1.0, std::exp(0.2 * c.y()), c.x() - 2.0 * c.y() * c.y()));
-    fnz::test::writeVectorField(tmp / "0/U", "U", internal,
-                                {{"walls", "noSlip", {}}, {"inlet", "zeroGradient", {}}, {"outlet", "zeroGradient", {}}});
+    writeSmoothCase(tmp.path(), 6, 5, 4, [](const Eigen::Vector3d& c) {
+        return Eigen::Vector3d(c.x() * c.z() - 1.0, std::exp(0.2 * c.y()), c.x() - 2.0 * c.y() * c.y());
+    });
     const PolyMesh mesh = readPolyMesh(tmp.path());
     const VolVectorField U = readVolVectorField(tmp.path(), "0", "U", mesh);
     auto locator = std::make_shared<const TetLocator>(mesh);
