@@ -323,7 +323,7 @@ RunSummary runCase(const fs::path& caseDir, std::ostream& log, const RunOptions&
         boundary.emplace(engine);
         if (resume) boundary->loadState(*resume);
         auto keep = [&](long bytes) { return resume ? std::optional<std::uintmax_t>(bytes) : std::nullopt; };
-        exitsFile = openTable(out / "exits.csv", "time,fiber,x,y,z,px,py,pz,bending,contacts,maxContactForce,wallForce\n",
+        exitsFile = openTable(out / "exits.csv", "time,fiber,x,y,z,px,py,pz,bending,contacts,maxContactForce,wallForce,brokenBonds\n",
                               keep(exitsBytes));
         balanceFile = openTable(out / "balance.csv", "time,inserted,inside,exited,lost\n", keep(balanceBytes));
     }
@@ -376,7 +376,7 @@ RunSummary runCase(const fs::path& caseDir, std::ostream& log, const RunOptions&
             for (const ExitRecord& e : exits)
                 pendingExits << e.time << ',' << e.fiber << ',' << e.centroid.x() << ',' << e.centroid.y() << ','
                           << e.centroid.z() << ',' << e.p.x() << ',' << e.p.y() << ',' << e.p.z() << ',' << e.bending << ','
-                          << e.contacts << ',' << e.maxContactForce << ',' << e.wallForce << '\n';
+                          << e.contacts << ',' << e.maxContactForce << ',' << e.wallForce << ',' << e.brokenBonds << '\n';
         }
         if (n % stepsPerWrite == 0) writeFrame();
         if (n == total) break; // the final checkpoint follows the loop

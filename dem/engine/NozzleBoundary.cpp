@@ -84,6 +84,7 @@ void NozzleBoundary::update(Engine& engine, std::vector<ExitRecord>& exits)
             e.contacts = f.contactEvents[n];
             e.maxContactForce = f.maxContactForce[n];
             e.wallForce = contact.wallForce.empty() ? 0.0 : contact.wallForce[n];
+            for (int b = f.firstBond[n]; b < f.firstBond[n] + f.bondCount[n]; ++b) e.brokenBonds += s.bonds.broken[b];
             exits.push_back(e);
             gone.push_back(i);
             ++balance_.exited;

@@ -25,6 +25,7 @@ struct ExitRecord {
     long contacts = 0;          // contact events over the fiber's life
     double maxContactForce = 0; // N, over its life
     double wallForce = 0;       // N, wall contact force at exit
+    int brokenBonds = 0;        // the fiber's bonds broken by its exit (its pieces leave as one record)
 };
 
 struct FiberBalance {

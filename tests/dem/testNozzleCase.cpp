@@ -101,6 +101,36 @@ time { endTime 0.03; writeInterval 0.005; deltaT auto; scheme midpoint; maxStrai
     CHECK(balance.back()[3] == 2);
 }
 
+TEST_CASE("a fiber broken on its way out is one exit row with its broken bonds", "[dem][foam][outlet][breakage]")
+{
+    fnz::test::TempDir tmp("demFoamBrokenExit");
+    const fs::path dir = pipeCase(tmp);
+    // An elastic 8-sphere chain tilted across the shear half-way to the wall, weak enough (1 kPa) that its
+    // rotation's bending breaks bonds on the way to the outlet (0.3 mm below, ~10 ms at 0.029 m/s).
+    writeScene(dir, R"(
+flow { type foam; }
+fibers { model elastic; layout chain; aspectRatio 5.67; diameter 20e-6; centre (1e-4 0 0.3e-3); direction (1 0 1);
+         bonds { tensileStrength 1e3; } }
+time { endTime 0.03; writeInterval 0.03; deltaT auto; scheme bdf2; maxStrainPerStep 0.05; }
+)" + fluidAndTime);
+    const fnz::test::CommandResult r = fiberDEM(dir);
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    std::string header;
+    const auto exits = readCsv(dir / "dem" / "exits.csv", header);
+    CHECK(header == "time,fiber,x,y,z,px,py,pz,bending,contacts,maxContactForce,wallForce,brokenBonds");
+    REQUIRE(exits.size() == 1);
+    REQUIRE(exits[0].size() == 13);
+    // The run's count of breakage events (the summary's "broken bonds N", counted as each bond breaks) is
+    // the exit row's count of the fiber's broken bonds: the only fiber, nothing breaks after it has left.
+    const std::size_t at = r.output.find("broken bonds ");
+    REQUIRE(at != std::string::npos);
+    const long events = std::stol(r.output.substr(at + 13));
+    CHECK(events >= 1);
+    CHECK(events <= 7);
+    CHECK(exits[0][12] == static_cast<double>(events));
+}
+
 TEST_CASE("with inflow the fiber balance holds at every output", "[dem][foam][inflow]")
 {
     fnz::test::TempDir tmp("demFoamInflow");
