@@ -214,7 +214,7 @@ TEST_CASE("walk records: tets and interpolated values equal a brute-force search
     CHECK(worstCellPointU < 1e-12);
 }
 
-TEST_CASE("walk records: points on faces, edges and vertices land in the brute-force tet of the perturbation rule",
+TEST_CASE("walk records: points on and next to faces, edges and vertices land in the brute-force tet",
           "[mesh][locator]")
 {
     TempDir tmp("walk-records-faces");
@@ -235,6 +235,19 @@ TEST_CASE("walk records: points on faces, edges and vertices land in the brute-f
     for (int i = -1; i <= 17; ++i)
         for (int j = -1; j <= 17; ++j)
             for (int k = -1; k <= 17; ++k) x.push_back(0.25 * Eigen::Vector3d(i, j, k));
+    const std::size_t onGrid = x.size();
+    // Near them: offsets of 2^-8 to 2^-40 along the eight diagonals, from points whose weights
+    // the float walk records call certain (2^-8) to ones only the exact test decides; still
+    // dyadic, so the brute force stays exact (at most ~45 significant bits in any numerator).
+    std::uniform_int_distribution<std::size_t> anyGridPoint(0, onGrid - 1);
+    for (int n = 0; n < 300; ++n) {
+        const Eigen::Vector3d base = x[anyGridPoint(rng)];
+        for (int e : {8, 12, 16, 20, 24, 30, 40})
+            for (int signs = 0; signs < 8; ++signs) {
+                const Eigen::Vector3d dir(signs & 1 ? 1 : -1, signs & 2 ? 1 : -1, signs & 4 ? 1 : -1);
+                x.push_back(base + std::ldexp(1.0, -e) * dir);
+            }
+    }
     std::vector<int> hints(x.size()), batchHints;
     for (auto& h : hints) h = anyTet(rng);
     batchHints = hints;
@@ -244,7 +257,7 @@ TEST_CASE("walk records: points on faces, edges and vertices land in the brute-f
     for (std::size_t i = 0; i < x.size(); ++i) {
         const int expected = bruteForcePerturbed(d, x[i]);
         several += expected == -3;
-        inside += expected >= 0;
+        if (i < onGrid) inside += expected >= 0;
         INFO("point (" << x[i].transpose() << ")");
         CHECK(locator.locate(x[i]).tet == expected);
         int h = hints[i];
@@ -252,7 +265,7 @@ TEST_CASE("walk records: points on faces, edges and vertices land in the brute-f
         CHECK(batch[i].tet == expected);
     }
     CHECK(several == 0);
-    // The closed box [0, 4)^3 in quarters: 16^3 points inside, the rest (on the +x/+y/+z faces
+    // The grid in the half-open box [0, 4)^3: 16^3 points inside, the rest (on the +x/+y/+z faces
     // and beyond) outside.
     CHECK(inside == 16 * 16 * 16);
 }
