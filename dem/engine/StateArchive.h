@@ -100,7 +100,15 @@ public:
         static_assert(storedAsBytes<T>);
         const Block& b = find(name, sizeof(T));
         if (b.count != 1) fail("entry '" + name + "' holds " + std::to_string(b.count) + " values, expected one");
-        std::memcpy(static_cast<void*>(&v), data_.data() + b.offset, sizeof(T));
+        if constexpr (std::is_same_v<T, bool>) {
+            // A bool's byte other than 0 or 1 is no bool (reading it as one is undefined).
+            unsigned char byte = 0;
+            std::memcpy(&byte, data_.data() + b.offset, 1);
+            if (byte > 1) fail("entry '" + name + "' holds the byte " + std::to_string(byte) + ", expected 0 or 1 (a flag)");
+            v = byte == 1;
+        } else {
+            std::memcpy(static_cast<void*>(&v), data_.data() + b.offset, sizeof(T));
+        }
     }
     std::string text(const std::string& name) const;
     const std::filesystem::path& file() const { return file_; }

@@ -403,6 +403,10 @@ TEST_CASE("checkpoints with values a step cannot use are refused naming the sphe
     dem::Engine truss(scene);
     CHECK_THROWS_WITH(truss.loadState(dem::StateReader(ck, patchedCheckpoint(ck, "engine/bond/truss", 0, true))),
                       Contains("entry 'engine/bond/truss' does not match the scene's bond type"));
+    // A flag's byte other than 0 or 1 (reading it as a bool would be undefined).
+    dem::Engine flag(scene);
+    CHECK_THROWS_WITH(flag.loadState(dem::StateReader(ck, patchedCheckpoint(ck, "engine/bond/truss", 0, static_cast<unsigned char>(2)))),
+                      Contains(ck.string()) && Contains("entry 'engine/bond/truss' holds the byte 2, expected 0 or 1"));
 }
 
 TEST_CASE("an interrupted nozzle run with inflow continues with the same exits and balance", "[dem][foam][restart]")
