@@ -133,7 +133,7 @@ void NeighborList::build(std::span<const Vector3d> x, std::span<const double> ra
                         for (int s = cellStart_[cc]; s < cellStart_[cc + 1]; ++s) {
                             const int j = cellSpheres_[s];
                             if (j <= i) continue;
-                            if (cellFiber_[s] == fi && (!self || std::abs(cellRing_[s] - ringI) < selfGap_)) continue;
+                            if (sameFiberSkipped(fi, cellFiber_[s], self, ringI, self ? cellRing_[s] : 0)) continue;
                             const Vector3d raw = cellX_[s] - xi;
                             const double reach = ri + cellRadius_[s] + skin_;
                             // Without periodic images the raw separation decides at once.
@@ -190,8 +190,8 @@ void NeighborList::index(std::size_t n)
 bool NeighborList::candidate(std::span<const Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
                              std::span<const int> ring, std::size_t a, std::size_t b, Vector3d& shift) const
 {
-    if (fiber[a] == fiber[b] && (selfGap_ <= 0 || ring.size() != x.size() || std::abs(ring[a] - ring[b]) < selfGap_))
-        return false;
+    const bool self = selfGap_ > 0 && ring.size() == x.size();
+    if (sameFiberSkipped(fiber[a], fiber[b], self, self ? ring[a] : 0, self ? ring[b] : 0)) return false;
     const Vector3d raw = x[b] - x[a];
     const double reach = radius[a] + radius[b] + skin_;
     const Vector3d d = domain_.minimumImage(raw);

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <cstdlib>
 #include <span>
 #include <vector>
 
@@ -64,6 +65,12 @@ public:
 private:
     // The checkpointed members, for saveState (Self const) and loadState.
     template <class Self, class IO> static void stateFields(Self& self, const IO& io);
+    // Spheres of fibers fa and fb are no pair when of one fiber, unless self-contact (`self`) and their rings
+    // ra, rb are at least selfGap_ apart: the rule of build() and addSpheres().
+    bool sameFiberSkipped(int fa, int fb, bool self, int ra, int rb) const
+    {
+        return fa == fb && (!self || std::abs(ra - rb) < selfGap_);
+    }
     // Whether spheres a and b (either order) are a candidate pair by fiber and ring, and if so within the
     // cutoff: then the lattice vector of b's nearest image is in shift.
     bool candidate(std::span<const Eigen::Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
