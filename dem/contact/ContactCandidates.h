@@ -58,6 +58,8 @@ public:
     std::size_t listedSpheres() const { return xBuild_.size(); }
     // Pairs of one fiber whose rings are at least `gap` apart are candidates too (0: none; elastic fibers).
     void setSelfContact(int gap) { list_.setSelfContact(gap); }
+    // Whether pairs of one fiber can be candidates (self-contact on); without it every pair is of two fibers.
+    bool selfContact() const { return list_.selfContactGap() > 0; }
     // The skin that keeps lists built now valid over a step moving the spheres by at most `nonAffine` (m)
     // relative to the flow with shear strain `strain`; and the largest skin minimum images allow (m).
     double skinFor(double nonAffine, double strain) const;

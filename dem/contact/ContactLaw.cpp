@@ -47,6 +47,7 @@ void ContactLaw::gather(const ContactCandidates& c, std::span<const int> fiber, 
     const PairList& pl = c.pairs();
     const std::size_t P = c.pairCount();
     const std::vector<int>& wallStart = c.wallStart();
+    const bool self = c.selfContact(); // without it no pair is of one fiber: no lookup of fiber ids
     contacts_.resize(n);
     newContacts_.resize(n);
     maxForce_.resize(n);
@@ -62,7 +63,7 @@ void ContactLaw::gather(const ContactCandidates& c, std::span<const int> fiber, 
                 const int p = pl.incident[e];
                 const bool lubricated = !lubricated_.empty() && lubricated_[p];
                 if (!touching_[p] && !lubricated) continue;
-                if (touching_[p] && fiber[static_cast<std::size_t>(pl.i[p])] != fiber[static_cast<std::size_t>(pl.j[p])]) {
+                if (touching_[p] && (!self || fiber[static_cast<std::size_t>(pl.i[p])] != fiber[static_cast<std::size_t>(pl.j[p])])) {
                     ++touching; // contacts with other fibers (a bent fiber's self-contacts load it, not counted)
                     fresh += fresh_[p];
                     biggest = std::max(biggest, force_[p].norm());

@@ -45,6 +45,7 @@ public:
     }
     // Self-contact of bending fibers: pairs of one fiber whose ring indices differ by at least `gap` (0: none).
     void setSelfContact(int gap) { selfGap_ = gap; }
+    int selfContactGap() const { return selfGap_; }
     // Spheres [first, x.size()) were appended (fibers entering): their pairs with every sphere, judged at
     // the positions x (for the spheres listed before, the owner's reference positions: see
     // ContactCandidates::addSpheres), merged into the (i, j) order. The cells are not kept for it: the
