@@ -214,15 +214,21 @@ TEST_CASE("fiberDEM killed at random moments and rerun gives the uninterrupted r
         const auto delay = std::chrono::milliseconds(ms(rng));
         INFO("signal " << signal << " after " << delay.count() << " ms");
         runAndKill(dir.path(), signal, delay);
+        // Checkpoints are renamed into place whole: one is there exactly when the run got that far.
+        const bool checkpointed = fs::exists(dir / "dem/checkpoint");
         const CommandResult rerun = runLimited("fiberDEM -case " + dir.path().string(), 300);
-        INFO("rerun:\n" << rerun.output);
+        INFO("checkpoint after the kill: " << checkpointed << "\nrerun:\n" << rerun.output);
         REQUIRE(rerun.status == 0);
-        if (rerun.output.find("continuing from") != std::string::npos) ++continued;
+        const bool continuing = rerun.output.find("continuing from") != std::string::npos;
+        CHECK(continuing == checkpointed);
+        continued += continuing;
         requireSameFrames(allFrames(dir.path()), expected);
         CHECK(fs::exists(dir / "dem/checkpoint")); // the finished run's final state
     }
-    // A kill before the first checkpoint starts over; most kills come later.
-    CHECK(continued >= 2);
+    // A kill before the first checkpoint starts over. How many kills land after it depends on the machine's
+    // load (start-up takes longer on a busy one), so it is reported, not required: the continuation after a
+    // checkpoint is required by the next test case at a fixed moment.
+    if (continued < 2) WARN("only " << continued << " of 4 random kills came after the first checkpoint");
 }
 
 // The same without a random moment (run by the sanitizer build too, whose speed differs): SIGTERM, and
