@@ -1,5 +1,7 @@
 #include "RunReport.h"
 
+#include <sys/resource.h>
+
 #include "CaseRunner.h"
 #include "CommandLine.h"
 #include "FoamFlow.h"
@@ -153,6 +155,20 @@ std::string runSummaryText(const Engine& engine, const RunSummary& sum, const Ru
             s << "; " << std::setprecision(3) << 1e9 * ph.total() / (static_cast<double>(steps) * spheres)
               << " ns per sphere-step (" << engine.store().spheres.size() << " spheres at the end)";
         s << std::setprecision(6) << "\n";
+    }
+    {
+        // Memory: the DEM's arrays by owner (capacities at the end) against the process's peak resident set,
+        // which also holds the flow's mesh and sampler, the nozzle boundary and the output buffers.
+        const MemoryUse m = engine.memoryUse();
+        const double spheres = static_cast<double>(std::max<std::size_t>(1, engine.store().spheres.size()));
+        const auto perSphere = [&](std::size_t bytes) { return static_cast<double>(bytes) / spheres; };
+        rusage u{};
+        getrusage(RUSAGE_SELF, &u);
+        s << std::setprecision(4) << "fiberDEM: memory: peak resident " << static_cast<double>(u.ru_maxrss) / 1024.0
+          << " MB; the DEM's arrays " << static_cast<double>(m.total()) / 1048576.0 << " MB = " << std::setprecision(3)
+          << perSphere(m.total()) << " B per sphere at the end (store " << perSphere(m.store) << ", engine "
+          << perSphere(m.engine) << ", contact candidates " << perSphere(m.candidates) << ", contact law " << perSphere(m.law)
+          << ")" << std::setprecision(6) << "\n";
     }
     if (boundary) {
         const FiberBalance& b = boundary->balance();

@@ -3,6 +3,8 @@
 // on the candidates with the same key. Keys are PairList::key(sphere i, sphere j or wall index).
 #pragma once
 
+#include "MemoryUse.h"
+
 #include "NeighborList.h"
 #include "StateArchive.h"
 
@@ -71,6 +73,7 @@ public:
         carried_ = false;
     }
 
+    std::size_t memoryBytes() const { return capacityBytes(keys_, values_); }
     template <class IO> void fields(const std::string& name, const IO& io)
     {
         io(name + "Keys", keys_);

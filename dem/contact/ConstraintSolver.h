@@ -17,6 +17,7 @@
 // so the result is the same for any thread count. Ref: dem/README.md, "Hard contacts".
 #pragma once
 
+#include "MemoryUse.h"
 #include <Eigen/Core>
 
 #include <span>
@@ -76,6 +77,11 @@ public:
     ConstraintReport solve(std::span<const Matrix6d> mobility, std::span<Vector6d> velocity,
                            std::span<const ContactConstraint> constraints, std::span<ContactLoadPair> loads,
                            const ConstraintSettings& settings);
+    // Bytes of the colouring, working set, Delassus blocks and multipliers (kept between solves).
+    std::size_t memoryBytes() const
+    {
+        return capacityBytes(order_, colourStart_, activeOrder_, activeStart_, used_, delassus_, prepared_, lambda_);
+    }
 
 private:
     template <bool Rolling> ConstraintReport run(std::span<const Matrix6d> mobility, std::span<Vector6d> velocity,

@@ -257,6 +257,12 @@ void ContactCandidates::addWallCandidates(std::span<const Vector3d> x, std::span
     }
 }
 
+std::size_t ContactCandidates::memoryBytes() const
+{
+    return list_.memoryBytes() + capacityBytes(meshNormal_, openEdges_, openVertex_, wallSphere_, wallIndex_, wallStart_,
+                                               wallReference_, wallQueryX_, wallQueryD_, nearMesh_, radius_, xBuild_, affine_);
+}
+
 void ContactCandidates::addSpheres(std::span<const Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
                                    std::span<const PlaneWall> walls, std::span<const int> ring)
 {

@@ -70,6 +70,8 @@ public:
     void remap(const std::vector<int>& oldToNew);
 
     const PairList& pairs() const { return list_.pairs(); }
+    // Bytes of the neighbour list, the wall candidates and the staleness references.
+    std::size_t memoryBytes() const;
     std::size_t pairCount() const { return contacts_ ? list_.pairs().size() : 0; }
     // Sphere-wall candidates, sorted by (sphere, wall); per-sphere ranges wallStart()[k] .. wallStart()[k + 1].
     // Wall index w < planeWallCount() is a plane wall, w >= planeWallCount() a face of the mesh wall: a sphere

@@ -95,6 +95,12 @@ void ContactLaw::gather(const ContactCandidates& c, std::span<const int> fiber, 
     for (unsigned char t : wallTouching_) touchingWalls_ += t;
 }
 
+std::size_t ContactLaw::memoryBytes() const
+{
+    return capacityBytes(force_, torqueI_, torqueJ_, touching_, fresh_, lubricated_, wallLoad_, wallTorque_, wallTouching_,
+                         contacts_, newContacts_, maxForce_, wallForce_);
+}
+
 void ContactLaw::remap(const std::vector<int>& oldToNew, const ContactCandidates& c)
 {
     remapHistories(oldToNew, c);

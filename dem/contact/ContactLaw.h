@@ -108,6 +108,8 @@ public:
     long wallContacts() const { return touchingWalls_; }
     // One line for the run summary (statistics of the law over the run).
     virtual std::string summary(double sphereDiameter) const = 0;
+    // Bytes of the per-candidate and per-sphere arrays and the carried histories.
+    virtual std::size_t memoryBytes() const;
 
 protected:
     // Fills the per-pair and per-wall-candidate loads below (and touching_/wallTouching_, largest_).

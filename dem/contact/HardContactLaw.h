@@ -48,6 +48,12 @@ public:
     void beforeRebuild(const ContactCandidates& c) override;
     void afterRebuild(const ContactCandidates& c) override;
     std::string summary(double sphereDiameter) const override;
+    std::size_t memoryBytes() const override
+    {
+        return ContactLaw::memoryBytes() + solver_.memoryBytes() + keptLub_.memoryBytes() + keptPairs_.memoryBytes() +
+               keptWalls_.memoryBytes() +
+               capacityBytes(constraints_, baseGap_, startGap_, centreArm_, pairLoad_, wallPairLoad_, lubLoad_, lubPair_, loads_);
+    }
     const HardContactStats& stats() const { return stats_; }
     const ConstraintReport& lastReport() const { return report_; }
     // The constraints and their loads (on side b) of the last solve, pairs first (candidate order), then walls.

@@ -22,6 +22,10 @@ public:
     void beforeRebuild(const ContactCandidates& c) override;
     void afterRebuild(const ContactCandidates& c) override;
     std::string summary(double sphereDiameter) const override;
+    std::size_t memoryBytes() const override
+    {
+        return ContactLaw::memoryBytes() + keptPairs_.memoryBytes() + keptWalls_.memoryBytes() + capacityBytes(shear_, wallShear_);
+    }
     const ContactParams& pairParams() const { return pair_; }
     const ContactParams& wallParams() const { return wall_; }
 

@@ -148,7 +148,7 @@ void Engine::resizeSphereArrays()
 {
     // Per-sphere arrays of the engine follow the store (new spheres start with the listed values).
     const std::size_t n = store_.spheres.size();
-    sphereFields(*this, [&](const char*, auto& v, const auto& fill) { v.resize(n, fill); });
+    sphereFields(*this, [&](const char*, auto& v, const auto& fill) { growTo(v, n, fill); });
     const FiberArrays& f = store_.fibers;
     for (std::size_t fiber = 0; fiber < f.size(); ++fiber)
         for (int k = f.firstSphere[fiber]; k < f.firstSphere[fiber] + f.sphereCount[fiber]; ++k)
@@ -1027,6 +1027,36 @@ void Engine::watchdog()
     }
     for (std::size_t k = 0; k < f.size(); ++k)
         if (!finite(f.p[k])) fail(static_cast<int>(k), "fiber orientation", "non-finite orientation");
+}
+
+} // namespace fnz::dem
+
+namespace fnz::dem {
+
+MemoryUse Engine::memoryUse() const
+{
+    MemoryUse m;
+    const auto add = [](std::size_t& to) { return [&to](const auto&, const auto& v, auto&&...) { to += capacityBytes(v); }; };
+    SphereArrays::fields(store_.spheres, add(m.store));
+    FiberArrays::fields(store_.fibers, add(m.store));
+    BondArrays::fields(store_.bonds, add(m.store));
+    m.engine = capacityBytes(Sp_, Cr_, shearRate_, u_, omegaF_, lastDx_, lastTheta_, xStart_, externalForce_, externalTorque_,
+                             fixed_, hint_, outside_, walls_, ring_, wallTriangleEntry_, contactF_, contactT_, stepV_, stepOmega_,
+                             loadF_, loadT_, contactMass_, mobility_, fiberVelocity_) +
+               capacityBytes(wallTally_.face, wallTally_.impulse, wallTally_.normalImpulse, wallTally_.tangentialImpulse,
+                             wallTally_.wear, wallTally_.contactTime);
+    if (work_) {
+        const Workspace& w = *work_;
+        m.engine += capacityBytes(w.scratch, w.implicit, w.stepMove, w.flowMove, w.freePose, w.endPose, w.inverseInertia,
+                                  w.freeDisplacement, w.freeRotation);
+        for (const Workspace::Scratch& s : w.scratch)
+            m.engine += capacityBytes(s.r, s.x, s.u, s.w, s.F, s.T, s.dx, s.th, s.hx, s.hth, s.R0);
+        for (const auto& im : w.implicit)
+            if (im) m.engine += sizeof(*im) + capacityBytes(im->builtX, im->builtR, im->builtSp, im->builtCr);
+    }
+    if (candidates_) m.candidates = candidates_->memoryBytes();
+    if (law_) m.law = law_->memoryBytes();
+    return m;
 }
 
 } // namespace fnz::dem

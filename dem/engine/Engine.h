@@ -4,6 +4,7 @@
 // parallel over fibers and spheres, with the same results for any thread count.
 #pragma once
 
+#include "MemoryUse.h"
 #include "ContactCandidates.h"
 #include "ContactLaw.h"
 #include "FiberMechanics.h"
@@ -122,6 +123,8 @@ public:
     // The contact law of the scene (nullptr without contacts and walls) and its candidates.
     const ContactLaw* contactLaw() const { return law_.get(); }
     const ContactCandidates* contactCandidates() const { return candidates_.get(); }
+    // Bytes of the DEM's arrays (capacities) by owner; the flow's mesh and sampler are not counted.
+    MemoryUse memoryUse() const;
     // Constraint laws: each fiber's (V, Omega) about its centroid under the loads of the last solve.
     const std::vector<Vector6d>& constrainedVelocity() const { return fiberVelocity_; }
     // Translational drag coefficient Sp (kg/s) of every sphere at the start of the last step.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "Domain.h"
+#include "MemoryUse.h"
 #include "StateArchive.h"
 
 #include <Eigen/Core>
@@ -59,6 +60,12 @@ public:
     const PairList& pairs() const { return pairs_; }
     double skin() const { return skin_; }
     long builds() const { return builds_; }
+    // Bytes of the pairs, their incidence and the cell-list scratch.
+    std::size_t memoryBytes() const
+    {
+        return capacityBytes(pairs_.i, pairs_.j, pairs_.shift, pairs_.incidentStart, pairs_.incident, cellOf_, cellStart_,
+                             cellSpheres_, cellX_, cellRadius_, cellFiber_, cellRing_);
+    }
     // Checkpoints: the pairs of the last build (Engine::saveState).
     void saveState(StateWriter& out) const;
     void loadState(const StateReader& in);

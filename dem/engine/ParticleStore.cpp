@@ -15,6 +15,10 @@ int addFiber(ParticleStore& s, const FiberTemplate& t, const Vector3d& centre, c
     BondArrays& b = s.bonds;
     const int n = static_cast<int>(f.size());
     const int first = static_cast<int>(sp.size());
+    const auto room = [](std::size_t need) { return [need](const char*, auto& v) { reserveFor(v, need); }; };
+    SphereArrays::fields(sp, room(sp.size() + t.offsets.size()));
+    FiberArrays::fields(f, room(f.size() + 1));
+    BondArrays::fields(b, room(b.size() + t.bonds.size()));
     f.id.push_back(s.nextFiberId++);
     f.firstSphere.push_back(first);
     f.sphereCount.push_back(static_cast<int>(t.offsets.size()));

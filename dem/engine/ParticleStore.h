@@ -130,6 +130,20 @@ int addFiber(ParticleStore& store, const FiberTemplate& t, const Eigen::Vector3d
 std::vector<int> removeFibers(ParticleStore& store, std::vector<int> fibers);
 
 // Applies such an old -> new index map (-1: removed) to a per-sphere array, then sizes it to `n` with `fill`.
+// Room for n elements, growing by 1/8 (plus a few) when full instead of the standard library's doubling: the
+// per-sphere arrays of a nozzle filling with inflow grow a few fibers at a time, and doubling left up to half
+// of every array unused at the peak.
+inline constexpr std::size_t grownCapacity(std::size_t n) { return n + n / 8 + 16; }
+template <class T> void reserveFor(std::vector<T>& v, std::size_t n)
+{
+    if (n > v.capacity()) v.reserve(grownCapacity(n));
+}
+template <class T> void growTo(std::vector<T>& v, std::size_t n, const T& fill)
+{
+    reserveFor(v, n);
+    v.resize(n, fill);
+}
+
 template <class T> void remapArray(std::vector<T>& v, const std::vector<int>& oldToNew, std::size_t n, const T& fill)
 {
     std::vector<T> out(n, fill);
