@@ -48,10 +48,10 @@ void ContactLaw::gather(const ContactCandidates& c, std::span<const int> fiber, 
     const std::size_t P = c.pairCount();
     const std::vector<int>& wallStart = c.wallStart();
     const bool self = c.selfContact(); // without it no pair is of one fiber: no lookup of fiber ids
-    contacts_.resize(n);
-    newContacts_.resize(n);
-    maxForce_.resize(n);
-    wallForce_.resize(n);
+    growTo(contacts_, n, 0);
+    growTo(newContacts_, n, 0);
+    growTo(maxForce_, n, 0.0);
+    growTo(wallForce_, n, Vector3d::Zero().eval());
     // Per sphere, in a fixed order: its pairs (increasing pair index), then its walls.
     forEach(n, serialSpheres, [&](std::size_t kk) {
         const int k = static_cast<int>(kk);
