@@ -188,14 +188,15 @@ ConstraintReport ConstraintSolver::run(std::span<const Matrix6d> mobility, std::
         return report;
     }
     colour(constraints, mobility.size());
-    delassus_.resize(n);
+    auto& blocks = delassusBlocks<D>();
+    blocks.resize(n);
     lambda_.resize(n);
 
     // The Delassus block W = J_a M_a J_a^T + J_b M_b J_b^T of contact k, computed when first needed (most
     // speculative candidates never are).
     prepared_.assign(n, 0);
     auto delassus = [&](std::size_t k) -> Block {
-        if (prepared_[k]) return delassus_[k].template topLeftCorner<D, D>();
+        if (prepared_[k]) return blocks[k];
         const ContactConstraint& c = constraints[k];
         Block W = Block::Zero();
         if (c.a >= 0) {
@@ -206,7 +207,7 @@ ConstraintReport ConstraintSolver::run(std::span<const Matrix6d> mobility, std::
             const auto J = sideJacobian<D>(c.frame, c.rb);
             W += J * mobility[static_cast<std::size_t>(c.b)] * J.transpose();
         }
-        delassus_[k].template topLeftCorner<D, D>() = W;
+        blocks[k] = W;
         prepared_[k] = 1;
         return W;
     };

@@ -80,7 +80,7 @@ public:
     // Bytes of the colouring, working set, Delassus blocks and multipliers (kept between solves).
     std::size_t memoryBytes() const
     {
-        return capacityBytes(order_, colourStart_, activeOrder_, activeStart_, used_, delassus_, prepared_, lambda_);
+        return capacityBytes(order_, colourStart_, activeOrder_, activeStart_, used_, delassus3_, delassus6_, prepared_, lambda_);
     }
 
 private:
@@ -95,8 +95,15 @@ private:
     // gap could close (within activeMargin tolerances at the current velocities); refreshed at every check.
     std::vector<int> activeOrder_, activeStart_;
     std::vector<std::uint64_t> used_; // colour bitmasks of the bodies while colouring
-    // Per contact: the Delassus block of the local unknowns (n, t1, t2[, rolling x, y, z]).
-    std::vector<Matrix6d> delassus_;
+    // Per contact: the Delassus block of the local unknowns, (n, t1, t2) without rolling friction, with it
+    // also (rolling x, y, z): only the one a solve uses is allocated (72 instead of 288 bytes per contact).
+    std::vector<Eigen::Matrix3d> delassus3_;
+    std::vector<Matrix6d> delassus6_;
+    template <int D> auto& delassusBlocks()
+    {
+        if constexpr (D == 3) return (delassus3_);
+        else return (delassus6_);
+    }
     std::vector<unsigned char> prepared_;
     std::vector<Vector6d> lambda_;
 };
