@@ -146,10 +146,35 @@ template <class T> void growTo(std::vector<T>& v, std::size_t n, const T& fill)
 
 template <class T> void remapArray(std::vector<T>& v, const std::vector<int>& oldToNew, std::size_t n, const T& fill)
 {
-    std::vector<T> out(n, fill);
-    for (std::size_t k = 0; k < oldToNew.size() && k < v.size(); ++k)
-        if (oldToNew[k] >= 0) out[static_cast<std::size_t>(oldToNew[k])] = v[k];
-    v.swap(out);
+    // A map that keeps the order and moves nothing up (removals: every step of a nozzle with an outflow) is
+    // applied in place, keeping the array's memory: a fresh array per step and per field cost the nozzle
+    // ~20 % of its step time in page faults and copies. Other maps go through a copy. Either way element
+    // oldToNew[k] gets v[k], and the elements nothing maps to get `fill`.
+    const std::size_t m = std::min(oldToNew.size(), v.size());
+    bool inPlace = true;
+    long last = -1;
+    for (std::size_t k = 0; k < m && inPlace; ++k)
+        if (const int to = oldToNew[k]; to >= 0) {
+            inPlace = to > last && static_cast<std::size_t>(to) <= k;
+            last = to;
+        }
+    if (!inPlace) {
+        std::vector<T> out(n, fill);
+        for (std::size_t k = 0; k < m; ++k)
+            if (oldToNew[k] >= 0) out[static_cast<std::size_t>(oldToNew[k])] = v[k];
+        v.swap(out);
+        return;
+    }
+    std::size_t next = 0; // elements below it are placed (or filled)
+    for (std::size_t k = 0; k < m; ++k) {
+        if (oldToNew[k] < 0) continue;
+        const std::size_t to = static_cast<std::size_t>(oldToNew[k]);
+        for (; next < to && next < n; ++next) v[next] = fill; // old elements there were read already
+        if (to < n) v[to] = std::move(v[k]);
+        next = to + 1;
+    }
+    for (; next < std::min(n, v.size()); ++next) v[next] = fill;
+    growTo(v, n, fill);
 }
 
 // The sphere count such a map leaves: one past its largest new index.

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <memory>
+#include <random>
+#include <vector>
 
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
@@ -78,4 +80,32 @@ TEST_CASE("per-sphere arrays grow by an eighth, not by doubling, as fibers enter
     INFO("largest capacity / size of the store over " << seeded << " insertions: " << worstStore);
     CHECK(worstStore >= 1.0);
     CHECK(worstStore <= 1.126);
+}
+
+TEST_CASE("remapArray moves the kept elements in place for removals and copies for other maps", "[dem][memory]")
+{
+    // Against the definition: out[oldToNew[k]] = v[k], every other element of the n the fill value. Maps of
+    // removals (order kept) must also keep the array's memory; maps that reorder must give the same result.
+    std::mt19937 rng(5);
+    for (int trial = 0; trial < 200; ++trial) {
+        const std::size_t size = 1 + rng() % 60;
+        std::vector<double> v(size);
+        for (std::size_t k = 0; k < size; ++k) v[k] = static_cast<double>(k) + 0.5;
+        std::vector<int> map(size, -1);
+        const bool reorder = trial % 4 == 3;
+        int next = 0;
+        for (std::size_t k = 0; k < size; ++k)
+            if (rng() % 3 != 0) map[k] = next++;
+        if (reorder) std::shuffle(map.begin(), map.end(), rng); // an arbitrary injective map
+        const std::size_t n = fnz::dem::remappedCount(map) + (trial % 5 == 0 ? 4 : 0); // sometimes room for new ones
+        std::vector<double> expected(n, -1.0);
+        for (std::size_t k = 0; k < size; ++k)
+            if (map[k] >= 0) expected[static_cast<std::size_t>(map[k])] = v[k];
+        const double* before = v.data();
+        const bool fits = n <= v.capacity();
+        fnz::dem::remapArray(v, map, n, -1.0);
+        INFO("trial " << trial << ", " << size << " -> " << n << (reorder ? " (reordering map)" : " (removal)"));
+        CHECK(v == expected);
+        if (!reorder && fits) CHECK(v.data() == before);
+    }
 }
