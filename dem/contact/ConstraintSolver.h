@@ -18,6 +18,7 @@
 #pragma once
 
 #include "MemoryUse.h"
+
 #include <Eigen/Core>
 
 #include <span>

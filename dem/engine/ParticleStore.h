@@ -129,7 +129,6 @@ int addFiber(ParticleStore& store, const FiberTemplate& t, const Eigen::Vector3d
 // and keeping the order of the others; returns the new index of every old sphere (-1: removed).
 std::vector<int> removeFibers(ParticleStore& store, std::vector<int> fibers);
 
-// Applies such an old -> new index map (-1: removed) to a per-sphere array, then sizes it to `n` with `fill`.
 // Room for n elements, growing by 1/8 (plus a few) when full instead of the standard library's doubling: the
 // per-sphere arrays of a nozzle filling with inflow grow a few fibers at a time, and doubling left up to half
 // of every array unused at the peak.
@@ -144,6 +143,7 @@ template <class T> void growTo(std::vector<T>& v, std::size_t n, const T& fill)
     v.resize(n, fill);
 }
 
+// Applies such an old -> new index map (-1: removed) to a per-sphere array, then sizes it to `n` with `fill`.
 template <class T> void remapArray(std::vector<T>& v, const std::vector<int>& oldToNew, std::size_t n, const T& fill)
 {
     // A map that keeps the order and moves nothing up (removals: every step of a nozzle with an outflow) is
