@@ -1,7 +1,5 @@
 #include "RunReport.h"
 
-#include <sys/resource.h>
-
 #include "CaseRunner.h"
 #include "CommandLine.h"
 #include "FoamFlow.h"
@@ -13,6 +11,7 @@
 #include <ctime>
 #include <iomanip>
 #include <sstream>
+#include <sys/resource.h>
 #include <unistd.h>
 
 namespace fnz::dem {

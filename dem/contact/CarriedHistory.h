@@ -4,7 +4,6 @@
 #pragma once
 
 #include "MemoryUse.h"
-
 #include "NeighborList.h"
 #include "StateArchive.h"
 

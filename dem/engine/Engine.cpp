@@ -1029,10 +1029,6 @@ void Engine::watchdog()
         if (!finite(f.p[k])) fail(static_cast<int>(k), "fiber orientation", "non-finite orientation");
 }
 
-} // namespace fnz::dem
-
-namespace fnz::dem {
-
 MemoryUse Engine::memoryUse() const
 {
     MemoryUse m;
@@ -1040,11 +1036,11 @@ MemoryUse Engine::memoryUse() const
     SphereArrays::fields(store_.spheres, add(m.store));
     FiberArrays::fields(store_.fibers, add(m.store));
     BondArrays::fields(store_.bonds, add(m.store));
-    m.engine = capacityBytes(Sp_, Cr_, shearRate_, u_, omegaF_, lastDx_, lastTheta_, xStart_, externalForce_, externalTorque_,
-                             fixed_, hint_, outside_, walls_, ring_, wallTriangleEntry_, contactF_, contactT_, stepV_, stepOmega_,
-                             loadF_, loadT_, contactMass_, mobility_, fiberVelocity_) +
-               capacityBytes(wallTally_.face, wallTally_.impulse, wallTally_.normalImpulse, wallTally_.tangentialImpulse,
-                             wallTally_.wear, wallTally_.contactTime);
+    // The per-sphere arrays as sphereFields lists them (the checkpoint's), then the others.
+    sphereFields(*this, add(m.engine));
+    m.engine += capacityBytes(shearRate_, walls_, ring_, wallTriangleEntry_, mobility_, fiberVelocity_) +
+                capacityBytes(wallTally_.face, wallTally_.impulse, wallTally_.normalImpulse, wallTally_.tangentialImpulse,
+                              wallTally_.wear, wallTally_.contactTime);
     if (work_) {
         const Workspace& w = *work_;
         m.engine += capacityBytes(w.scratch, w.implicit, w.stepMove, w.flowMove, w.freePose, w.endPose, w.inverseInertia,

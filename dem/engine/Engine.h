@@ -4,10 +4,10 @@
 // parallel over fibers and spheres, with the same results for any thread count.
 #pragma once
 
-#include "MemoryUse.h"
 #include "ContactCandidates.h"
 #include "ContactLaw.h"
 #include "FiberMechanics.h"
+#include "MemoryUse.h"
 #include "ParticleStore.h"
 #include "PlaneWall.h"
 #include "RigidFiber.h"
