@@ -184,6 +184,11 @@ std::string runSummaryText(const Engine& engine, const RunSummary& sum, const Ru
           << " touching sphere pairs and " << c.wallContacts << " wall contacts at the end, largest overlap "
           << c.largestOverlap / scene.fibers.layout.sphereDiameter << " sphere diameters (limit contacts/maxOverlap "
           << scene.contacts.maxOverlap << ")\n";
+        const auto& why = engine.listBuildCauses();
+        const auto by = [&](StaleCause cause) { return why[static_cast<std::size_t>(cause)]; };
+        s << "fiberDEM: list builds of this process by cause: " << by(StaleCause::strain) << " the flow's strain, "
+          << by(StaleCause::motion) << " motion relative to the flow, " << by(StaleCause::meshWall) << " near the mesh wall, "
+          << by(StaleCause::unbuilt) << " no lists (first build, reordering)\n";
         s << "fiberDEM: " << engine.contactLaw()->summary(scene.fibers.layout.sphereDiameter);
         if (c.wideRebuilds > 0) s << "; " << c.wideRebuilds << " lists rebuilt with a wider skin for a step that outran them";
         if (c.substeppedSteps > 0)

@@ -147,7 +147,10 @@ void ContactCandidates::advanceAffine(std::span<const Vector3d> u, double shearR
 bool ContactCandidates::staleAfter(std::span<const Vector3d> x, std::span<const Vector3d> move,
                                    std::span<const Vector3d> flowMove, double strainStep)
 {
-    if (x.size() != xBuild_.size() || xBuild_.empty()) return true;
+    if (x.size() != xBuild_.size() || xBuild_.empty()) {
+        staleCause_ = StaleCause::unbuilt;
+        return true;
+    }
     const bool moving = !move.empty();
     const bool mesh = meshWall_ != nullptr;
     // A sphere that is no mesh-wall candidate and has moved its budget (distance - radius - skin/2 at its last
@@ -169,7 +172,10 @@ bool ContactCandidates::staleAfter(std::span<const Vector3d> x, std::span<const 
             wallQueryD_[k] = std::max(distance, 0.0);
             return distance - radius_[k] < skin_ ? 1.0 : 0.0;
         });
-        if (nearWall > 0.0) return true;
+        if (nearWall > 0.0) {
+            staleCause_ = StaleCause::meshWall;
+            return true;
+        }
     }
     // The largest squared non-affine displacement.
     const double e2 = parallelMax(x.size(), serialSpheres, 0.0, [&](std::size_t k) {
@@ -177,8 +183,10 @@ bool ContactCandidates::staleAfter(std::span<const Vector3d> x, std::span<const 
         return (at(k) - xBuild_[k] - affine).squaredNorm();
     });
     const double e = std::sqrt(e2), g = strain_ + strainStep;
-    if (shearExact_) return 2.0 * e + g * (2.0 * aMax_ + 4.0 * e) > skin_;
-    return g >= 1.0 || 2.0 * e + g * (2.0 * aMax_ + 4.0 * e) / (1.0 - g) > skin_;
+    const double strainPart = shearExact_ ? g * (2.0 * aMax_ + 4.0 * e) : g * (2.0 * aMax_ + 4.0 * e) / (1.0 - g);
+    const bool stale = shearExact_ ? 2.0 * e + strainPart > skin_ : g >= 1.0 || 2.0 * e + strainPart > skin_;
+    if (stale) staleCause_ = g >= 1.0 || strainPart > 2.0 * e ? StaleCause::strain : StaleCause::motion;
+    return stale;
 }
 
 double ContactCandidates::skinFor(double nonAffine, double strain) const

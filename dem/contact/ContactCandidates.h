@@ -23,6 +23,13 @@ class WallSurface;
 
 namespace fnz::dem {
 
+// What made the lists stale (ContactCandidates::staleCause): no lists for these spheres (first build, a
+// reordering, spheres the lists were not told of); a sphere come near the mesh wall; the spheres' motion
+// relative to the flow (the bound's 2 e part larger than its strain part); the flow's shear strain since the
+// build (the g (2 a_max + 4 e) part larger).
+enum class StaleCause { unbuilt, meshWall, motion, strain };
+inline constexpr int staleCauseCount = 4;
+
 class ContactCandidates {
 public:
     // skin: m; contacts: sphere pairs wanted; walls: number of plane walls; simpleShear: the flow is simple
@@ -45,6 +52,8 @@ public:
     // flow's own motion is `flowMove`, with shear strain `strain` (empty spans: no motion).
     bool staleAfter(std::span<const Eigen::Vector3d> x, std::span<const Eigen::Vector3d> move,
                     std::span<const Eigen::Vector3d> flowMove, double strain);
+    // Why the last verdict of stale()/staleAfter() that said stale did so.
+    StaleCause staleCause() const { return staleCause_; }
     // New lists at positions x, with the base skin or (skin > 0) a larger one until the next rebuild.
     // `ring`: each sphere's ring index along its fiber, for self-contact (setSelfContact; empty: none).
     void rebuild(std::span<const Eigen::Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
@@ -133,6 +142,7 @@ private:
     std::vector<Eigen::Vector3d> affine_; // the flow's displacement of each sphere since then
     double strain_ = 0.0;
     double aMax_ = 0.0;
+    StaleCause staleCause_ = StaleCause::unbuilt;
     bool affineTracked_ = false; // simple shear or a sampled field
     bool shearExact_ = false;    // simple shear
 };

@@ -210,7 +210,7 @@ void Engine::updateNeighbors(bool wrap)
         listInsertedSpheres();
         if (candidates_->stale(store_.spheres.x)) {
             if (wrap) wrapPeriodic();
-            rebuildCandidates();
+            rebuildCandidates(0.0, candidates_->staleCause());
         }
     } else if (scene_.domain.periodic && wrap) {
         wrapPeriodic();
@@ -228,13 +228,14 @@ void Engine::updateRings()
             ring_[static_cast<std::size_t>(f.firstSphere[n] + k)] = k / std::max(1, f.spheresPerRing[n]);
 }
 
-void Engine::rebuildCandidates(double skin)
+void Engine::rebuildCandidates(double skin, StaleCause cause)
 {
     law_->beforeRebuild(*candidates_);
     updateRings();
     candidates_->rebuild(store_.spheres.x, store_.spheres.radius, store_.spheres.fiber, walls_, skin, ring_);
     law_->afterRebuild(*candidates_);
     ++contactStats_.neighborBuilds;
+    ++listBuildCauses_[static_cast<std::size_t>(cause)];
 }
 
 void Engine::listInsertedSpheres()
@@ -542,7 +543,7 @@ bool Engine::constrainedMotion(double t0, double dt, bool last)
         });
     };
     if (const double nonAffine = stepMotion(freePose); candidates_->staleAfter(s.x, move, flowMove, strain))
-        rebuildCandidates(candidates_->skinFor(nonAffine, strain));
+        rebuildCandidates(candidates_->skinFor(nonAffine, strain), candidates_->staleCause());
     try {
         for (int attempt = 0;; ++attempt) {
             law_->evaluate(*candidates_, in, &bodies, contactF_, contactT_);
@@ -558,7 +559,7 @@ bool Engine::constrainedMotion(double t0, double dt, bool last)
                                      "a sphere would move " + foam::formatNumber(nonAffine) +
                                          " m relative to the flow in one step, farther than contact lists can cover (skin " +
                                          foam::formatNumber(candidates_->largestSkin()) + " m): lower time/maxStrainPerStep"};
-            rebuildCandidates(skin);
+            rebuildCandidates(skin, candidates_->staleCause());
             ++contactStats_.wideRebuilds;
             fiberVelocity_ = free;
         }

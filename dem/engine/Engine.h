@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <span>
@@ -111,6 +112,9 @@ public:
     const ImplicitStats& stats() const { return stats_; }
     const ContactStats& contactStats() const { return contactStats_; }
     const PhaseTimes& phaseTimes() const { return phases_; }
+    // Neighbour-list builds of this process by what made the lists stale, indexed by StaleCause (not
+    // checkpointed: a continued run counts from its restart).
+    const std::array<long, staleCauseCount>& listBuildCauses() const { return listBuildCauses_; }
     void addBoundaryTime(double seconds) { phases_.boundary += seconds; }
     const SeedingResult& seeding() const { return seeding_; }
     const std::vector<PlaneWall>& walls() const { return walls_; }
@@ -166,7 +170,7 @@ private:
     // wrap: move fibers that left a periodic box back at a rebuild (only between steps: within a step the
     // watchdog and the step's start positions see the unwrapped motion).
     void updateNeighbors(bool wrap = true);
-    void rebuildCandidates(double skin = 0.0);
+    void rebuildCandidates(double skin = 0.0, StaleCause cause = StaleCause::unbuilt);
     // Each sphere's ring index along its fiber (ring_), for self-contact.
     void updateRings();
     // Flow at every sphere at time t, the drag coefficients there and the plane walls' velocities.
@@ -239,6 +243,7 @@ private:
     ImplicitStats stats_;
     ContactStats contactStats_;
     PhaseTimes phases_;
+    std::array<long, staleCauseCount> listBuildCauses_{};
 
     std::vector<double> Sp_, Cr_;                   // drag coefficients per sphere
     bool constantDrag_ = false;                     // Re = 0 (fluid rho 0), constant mu: Sp and Cr never change

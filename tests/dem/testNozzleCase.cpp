@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <regex>
 #include <sstream>
 
 namespace {
@@ -172,6 +173,16 @@ time { endTime 0.04; writeInterval 0.004; deltaT auto; scheme midpoint; maxStrai
     CHECK(last[4] == 0);
     std::string exitsHeader;
     CHECK(readCsv(dir / "dem" / "exits.csv", exitsHeader).size() == static_cast<std::size_t>(last[3]));
+    // The summary's list builds by cause add up to its builds (one process: no restart).
+    std::smatch builds, causes;
+    REQUIRE(std::regex_search(r.output, builds, std::regex(R"(contacts: (\d+) neighbour-list builds)")));
+    REQUIRE(std::regex_search(r.output, causes,
+                              std::regex(R"(list builds of this process by cause: (\d+) the flow's strain, (\d+) motion )"
+                                         R"(relative to the flow, (\d+) near the mesh wall, (\d+) no lists)")));
+    long sum = 0;
+    for (int k = 1; k <= 4; ++k) sum += std::stol(causes[k]);
+    CHECK(sum == std::stol(builds[1]));
+    CHECK(std::stol(causes[4]) == 1); // the first build
 }
 
 TEST_CASE("a sphere leaving the mesh through the wall stops the run past the lost tolerance", "[dem][foam][lost]")

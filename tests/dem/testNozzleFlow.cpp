@@ -29,6 +29,24 @@ using fnz::test::pipeRadius;
 using fnz::test::writeScene;
 namespace fs = std::filesystem;
 
+// The wall triangle whose centroid is nearest height z (m): a corner, its outward unit normal (from its
+// corners) and its centroid.
+struct Facet {
+    Vector3d corner, outward, centroid;
+};
+Facet facetNear(const fnz::mesh::WallTriangles& wt, double z)
+{
+    const auto centroidOf = [&](std::size_t t) {
+        return Vector3d((wt.points[wt.triangles[t][0]] + wt.points[wt.triangles[t][1]] + wt.points[wt.triangles[t][2]]) / 3.0);
+    };
+    std::size_t pick = 0;
+    for (std::size_t t = 0; t < wt.triangles.size(); ++t)
+        if (std::abs(centroidOf(t).z() - z) < std::abs(centroidOf(pick).z() - z)) pick = t;
+    const auto& tri = wt.triangles[pick];
+    const Vector3d p0 = wt.points[tri[0]], p1 = wt.points[tri[1]], p2 = wt.points[tri[2]];
+    return {p0, (p1 - p0).cross(p2 - p0).normalized(), centroidOf(pick)};
+}
+
 } // namespace
 
 TEST_CASE("a fiber on the axis of Poiseuille flow moves with the centreline speed 2Q/(pi R^2)", "[dem][foam]")
@@ -101,16 +119,7 @@ TEST_CASE("a sphere pressed against the cylindrical mesh wall gets the Hertz for
     // 1. Against one facet: the sphere on the inward normal of a wall triangle's centroid (the triangle's
     //    plane computed here from its corners), half-way along the pipe.
     const fnz::mesh::WallTriangles& wt = field.wall().triangles();
-    std::size_t pick = 0;
-    for (std::size_t t = 0; t < wt.triangles.size(); ++t) {
-        const Vector3d c = (wt.points[wt.triangles[t][0]] + wt.points[wt.triangles[t][1]] + wt.points[wt.triangles[t][2]]) / 3.0;
-        const Vector3d cp = (wt.points[wt.triangles[pick][0]] + wt.points[wt.triangles[pick][1]] + wt.points[wt.triangles[pick][2]]) / 3.0;
-        if (std::abs(c.z() - 1e-3) < std::abs(cp.z() - 1e-3)) pick = t;
-    }
-    const auto& tri = wt.triangles[pick];
-    const Vector3d p0 = wt.points[tri[0]], p1 = wt.points[tri[1]], p2 = wt.points[tri[2]];
-    const Vector3d outward = (p1 - p0).cross(p2 - p0).normalized();
-    const Vector3d centroid = (p0 + p1 + p2) / 3.0;
+    const auto [p0, outward, centroid] = facetNear(wt, 1e-3); // half-way along the pipe
     const Vector3d onFacet = force(centroid - outward * (a - delta));
     // The kernel's only force at rest is the elastic Hertz force (no damping, no tangential spring yet).
     CHECK(onFacet.norm() == Approx(hertz(delta)).epsilon(1e-9));
@@ -142,19 +151,11 @@ TEST_CASE("a sphere gliding along the mesh wall keeps the lists; one approaching
     const fnz::dem::FoamField field(fnz::dem::FoamFlowSettings{dir});
     const double a = 10e-6, skin = 8e-6;
     fnz::dem::ContactCandidates candidates(fnz::dem::Domain{}, skin, false, 0, false, &field.wall());
-    const fnz::mesh::WallTriangles& wt = field.wall().triangles();
-    std::size_t pick = 0;
-    const auto centroidOf = [&](std::size_t t) {
-        return Vector3d((wt.points[wt.triangles[t][0]] + wt.points[wt.triangles[t][1]] + wt.points[wt.triangles[t][2]]) / 3.0);
-    };
-    for (std::size_t t = 0; t < wt.triangles.size(); ++t)
-        if (std::abs(centroidOf(t).z() - 0.5e-3) < std::abs(centroidOf(pick).z() - 0.5e-3)) pick = t;
-    const auto& tri = wt.triangles[pick];
-    const Vector3d p0 = wt.points[tri[0]], p1 = wt.points[tri[1]], p2 = wt.points[tri[2]];
-    const Vector3d outward = (p1 - p0).cross(p2 - p0).normalized();
+    const Facet f = facetNear(field.wall().triangles(), 0.5e-3);
+    const Vector3d outward = f.outward;
     REQUIRE(std::abs(outward.z()) < 1e-9); // a facet of the cylinder
     const auto atGap = [&](double gap, double z) {
-        Vector3d x = centroidOf(pick) - outward * (a + gap);
+        Vector3d x = f.centroid - outward * (a + gap);
         x.z() = z;
         return x;
     };
@@ -324,18 +325,10 @@ TEST_CASE("fiber-wall loads per wall face: a fiber pressed on the pipe wall and 
     fnz::test::TempDir tmp("demWallLoads");
     const fs::path dir = pipeCase(tmp);
     const fnz::dem::FoamField field(fnz::dem::FoamFlowSettings{dir});
-    const fnz::mesh::WallTriangles& wt = field.wall().triangles();
-    std::size_t pick = 0;
-    auto centre = [&](std::size_t t) {
-        return Vector3d((wt.points[wt.triangles[t][0]] + wt.points[wt.triangles[t][1]] + wt.points[wt.triangles[t][2]]) / 3.0);
-    };
-    for (std::size_t t = 0; t < wt.triangles.size(); ++t)
-        if (std::abs(centre(t).z() - 1.2e-3) < std::abs(centre(pick).z() - 1.2e-3)) pick = t;
-    const auto& tri = wt.triangles[pick];
-    const Vector3d outward =
-        (wt.points[tri[1]] - wt.points[tri[0]]).cross(wt.points[tri[2]] - wt.points[tri[0]]).normalized();
+    const Facet facet = facetNear(field.wall().triangles(), 1.2e-3);
+    const Vector3d outward = facet.outward;
     const double d = 8e-6, a = 0.5 * d, F = 1e-3;
-    const Vector3d start = centre(pick) - outward * (a * 1.01);
+    const Vector3d start = facet.centroid - outward * (a * 1.01);
     auto sum = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); };
     // The fiber on the facet, run to endTime with `contacts` (the contacts sub-dictionary's entries), pushed by F.
     auto pressedFiber = [&](double endTime, const std::string& contacts) {
@@ -407,4 +400,29 @@ TEST_CASE("fiber-wall loads per wall face: a fiber pressed on the pipe wall and 
     CHECK(travel < 0.1 * d);
     CHECK((held - drag).norm() / drag.norm() < 0.02);
     CHECK((sum(w.wear) - wear0) <= 1.05 * 2.0 * F * travel); // at most the normal load times the creep
+}
+
+TEST_CASE("lists go stale for a sphere come near the mesh wall, not for one gliding along it", "[dem][foam][walls][neighbors]")
+{
+    // A sphere 1.5 skins off a wall facet (no wall candidate) moves 1.2 skins: towards the wall (now within
+    // the skin of it: stale by the wall) or along the pipe (still 1.5 skins off: stale by its motion, 2 e >
+    // the skin, and by nothing else).
+    fnz::test::TempDir tmp("demFoamStaleWall");
+    const fs::path dir = pipeCase(tmp);
+    const fnz::dem::FoamField field(fnz::dem::FoamFlowSettings{dir});
+    const double a = 10e-6, skin = 4e-6;
+    const Facet f = facetNear(field.wall().triangles(), 1e-3);
+    const std::vector<Vector3d> x{f.centroid - f.outward * (a + 1.5 * skin)};
+    const std::vector<double> r{a};
+    const std::vector<int> fiber{0};
+    for (const auto& [move, cause] : {std::pair{Vector3d(1.2 * skin * f.outward), fnz::dem::StaleCause::meshWall},
+                                      std::pair{Vector3d(0.0, 0.0, 1.2 * skin), fnz::dem::StaleCause::motion}}) {
+        fnz::dem::ContactCandidates candidates(fnz::dem::Domain{}, skin, false, 0, false, &field.wall());
+        candidates.rebuild(x, r, fiber, {});
+        REQUIRE(candidates.wallSphere().empty());
+        INFO("move " << move.transpose());
+        CHECK(!candidates.staleAfter(x, std::vector<Vector3d>{0.4 * move}, {}, 0.0)); // 2 e = 0.96 skin
+        CHECK(candidates.staleAfter(x, std::vector<Vector3d>{move}, {}, 0.0));
+        CHECK(candidates.staleCause() == cause);
+    }
 }

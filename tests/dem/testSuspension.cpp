@@ -18,6 +18,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 using Catch::Contains;
 using namespace fnz::test;
@@ -407,4 +408,66 @@ TEST_CASE("contact lists extended by entering spheres and cut by leaving ones mi
     CHECK(entryPairs > 50);
     CHECK(touchingEntered > 20);
     CHECK(builds < 600 / 3); // the lists outlive entries and exits
+}
+
+TEST_CASE("a stale verdict names its cause: no lists, the flow's strain or the motion relative to it", "[dem][neighbors]")
+{
+    // Two spheres of radius a, skin 0.43 a, simple shear (the bound 2 e + g (2 a + 4 e) > skin, e the
+    // largest motion relative to the flow, g the strain since the build).
+    using fnz::dem::StaleCause;
+    const double a = 1e-6, skin = 0.43e-6, gammaDot = 10.0, dt = 1e-3;
+    std::vector<Vector3d> x{Vector3d(0, 0, 0), Vector3d(0, 0, 3e-6)};
+    const std::vector<double> radius{a, a};
+    const std::vector<int> fiber{0, 1};
+    fnz::dem::ContactCandidates c(fnz::dem::Domain{}, skin, true, 0, true);
+    REQUIRE(c.stale(x));
+    CHECK(c.staleCause() == StaleCause::unbuilt);
+    const std::vector<Vector3d> start = x;
+
+    // 1. Motion with the flow only: e = 0, stale once g 2 a > skin, g = 0.215: after 22 steps of 0.01.
+    c.rebuild(x, radius, fiber, {});
+    int steps = 0;
+    while (!c.stale(x) && steps < 100) {
+        std::vector<Vector3d> flow(x.size());
+        for (std::size_t k = 0; k < x.size(); ++k) flow[k] = Vector3d(gammaDot * x[k].z(), 0, 0);
+        c.advanceAffine(flow, gammaDot, dt);
+        for (std::size_t k = 0; k < x.size(); ++k) x[k] += dt * flow[k];
+        ++steps;
+    }
+    CHECK(steps == 22);
+    CHECK(c.staleCause() == StaleCause::strain);
+
+    // 2. No flow, one sphere moving 0.01 um a step: stale once 2 e > skin, e = 0.215 um: after 22 steps.
+    x = start;
+    c.rebuild(x, radius, fiber, {});
+    steps = 0;
+    while (!c.stale(x) && steps < 100) {
+        c.advanceAffine(std::vector<Vector3d>(x.size(), Vector3d::Zero()), 0.0, dt);
+        x[0].x() += 0.01e-6;
+        ++steps;
+    }
+    CHECK(steps == 22);
+    CHECK(c.staleCause() == StaleCause::motion);
+
+    // 3. Both: the larger part names it. Strain 0.1 (2 g a = 0.2 um) with a motion of 0.1 um (2 e = 0.2 um,
+    //    plus 4 g e = 0.04 um on the strain side): stale by strain; strain 0.05 with e = 0.16 um (0.32 against
+    //    0.132 um): by motion.
+    for (const auto& [strain, motion, cause] :
+         {std::tuple{0.1, 0.1e-6, StaleCause::strain}, std::tuple{0.05, 0.16e-6, StaleCause::motion}}) {
+        x = start;
+        c.rebuild(x, radius, fiber, {});
+        const std::vector<Vector3d> none(x.size(), Vector3d::Zero());
+        std::vector<Vector3d> move = none;
+        move[1] = Vector3d(0, motion, 0);
+        INFO("strain " << strain << ", motion " << motion);
+        CHECK(c.staleAfter(x, move, none, strain));
+        CHECK(c.staleCause() == cause);
+        CHECK(!c.staleAfter(x, none, none, strain)); // the strain part alone stays below the skin
+    }
+
+    // 4. A sphere the lists were not told of.
+    c.rebuild(x, radius, fiber, {});
+    x.push_back(Vector3d(1e-5, 0, 0));
+    CHECK(c.stale(x));
+    CHECK(c.staleCause() == StaleCause::unbuilt);
 }
