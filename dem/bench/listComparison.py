@@ -9,7 +9,8 @@ BASE_BUILD, NEW_BUILD: build directories with bin/fiberDEM (e.g. one of a `git w
 revision). The runs alternate (base, new, base, new, ...) on one thread, so that both see the same load;
 the table gives every run and the medians. The flow is the default nozzle's (foam-cases/nozzle/Allrun
 -flowOnly in a copy under FNZ_BENCH_WORK, default /tmp/fnz-list-comparison; reused when present).
-Writes dem/bench/listComparison.{csv,md}.
+Writes dem/bench/NAME.{csv,md}, NAME from FNZ_BENCH_NAME (default listComparison), with the summary's
+list builds by cause where the builds print them (since 2026-12-21; empty otherwise).
 """
 import csv
 import os
@@ -36,6 +37,9 @@ def parse(text):
     row["builds"], row["additions"] = int(m.group(1)), int(m.group(2) or 0)
     m = re.search(r"inserted (\d+) = inside (\d+) \+ exited (\d+) \+ lost (\d+) \(", text)
     row["inserted"], row["exited"] = int(m.group(1)), int(m.group(3))
+    m = re.search(r"list builds of this process by cause: (\d+) the flow's strain, (\d+) motion relative to the flow, "
+                  r"(\d+) near the mesh wall", text)
+    row["byStrain"], row["byMotion"], row["byWall"] = (int(g) for g in m.groups()) if m else ("", "", "")
     return row
 
 
@@ -71,25 +75,28 @@ def main():
             row["load"] = float(load)
             rows.append(row)
             print(row, flush=True)
-    keys = ["build", "run", "steps", "builds", "additions", "inserted", "exited", "stepSeconds", "neighbours", "flowDrag",
-            "motion", "load"]
-    with open(os.path.join(HERE, "listComparison.csv"), "w", newline="") as f:
+    keys = ["build", "run", "steps", "builds", "byStrain", "byMotion", "byWall", "additions", "inserted", "exited",
+            "stepSeconds", "neighbours", "flowDrag", "motion", "load"]
+    name = os.environ.get("FNZ_BENCH_NAME", "listComparison")
+    with open(os.path.join(HERE, name + ".csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         w.writerows(rows)
     med = {n: statistics.median(r["stepSeconds"] for r in rows if r["build"] == n) for n in builds}
-    with open(os.path.join(HERE, "listComparison.md"), "w") as f:
+    with open(os.path.join(HERE, name + ".md"), "w") as f:
         f.write(f"Default nozzle scene (inflow on) to t = {end} s, one thread, runs alternating base/new "
                 f"(`dem/bench/runListComparison.sh {' '.join(sys.argv[1:])}`).\n\n")
-        f.write("| build | run | steps | list builds | additions | inserted | exited | steps' wall s | neighbours s | "
-                "flow+drag s | motion s | load after |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+        f.write("| build | run | steps | list builds | by strain / motion / wall | additions | inserted | exited | "
+                "steps' wall s | neighbours s | flow+drag s | motion s | load after |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
-            f.write(f"| {r['build']} | {r['run']} | {r['steps']} | {r['builds']} | {r['additions']} | {r['inserted']} | "
+            f.write(f"| {r['build']} | {r['run']} | {r['steps']} | {r['builds']} | {r['byStrain']} / {r['byMotion']} / "
+                    f"{r['byWall']} | {r['additions']} | {r['inserted']} | "
                     f"{r['exited']} | {r['stepSeconds']:.1f} | {r['neighbours']:.2f} | {r['flowDrag']:.1f} | "
                     f"{r['motion']:.1f} | {r['load']:.1f} |\n")
         f.write(f"\nMedian wall time of the steps: base {med['base']:.1f} s, new {med['new']:.1f} s "
                 f"(new/base {med['new'] / med['base']:.2f}).\n")
-    print(open(os.path.join(HERE, "listComparison.md")).read())
+    print(open(os.path.join(HERE, name + ".md")).read())
 
 
 if __name__ == "__main__":

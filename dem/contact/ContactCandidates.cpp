@@ -137,15 +137,16 @@ PlaneWall ContactCandidates::wallPlane(std::size_t w, const Vector3d& x, std::sp
     return wall;
 }
 
-void ContactCandidates::advanceAffine(std::span<const Vector3d> u, double shearRate, double dt)
+void ContactCandidates::advanceAffine(std::span<const Vector3d> u, FlowStrain step, double dt)
 {
     if (!affineTracked_ || affine_.size() != u.size()) return;
-    strain_ += std::abs(shearRate) * dt;
+    strain_ += std::abs(step.gradient);
+    shrink_ += std::abs(step.shrink);
     forEach(u.size(), serialSpheres, [&](std::size_t k) { affine_[k] += u[k] * dt; });
 }
 
 bool ContactCandidates::staleAfter(std::span<const Vector3d> x, std::span<const Vector3d> move,
-                                   std::span<const Vector3d> flowMove, double strainStep)
+                                   std::span<const Vector3d> flowMove, FlowStrain step)
 {
     if (x.size() != xBuild_.size() || xBuild_.empty()) {
         staleCause_ = StaleCause::unbuilt;
@@ -182,17 +183,28 @@ bool ContactCandidates::staleAfter(std::span<const Vector3d> x, std::span<const 
         const Vector3d affine = moving && !flowMove.empty() ? Vector3d(affine_[k] + flowMove[k]) : affine_[k];
         return (at(k) - xBuild_[k] - affine).squaredNorm();
     });
-    const double e = std::sqrt(e2), g = strain_ + strainStep;
-    const double strainPart = shearExact_ ? g * (2.0 * aMax_ + 4.0 * e) : g * (2.0 * aMax_ + 4.0 * e) / (1.0 - g);
-    const bool stale = shearExact_ ? 2.0 * e + strainPart > skin_ : g >= 1.0 || 2.0 * e + strainPart > skin_;
-    if (stale) staleCause_ = g >= 1.0 || strainPart > 2.0 * e ? StaleCause::strain : StaleCause::motion;
+    const double e = std::sqrt(e2), g = strain_ + step.gradient, h = shrink_ + step.shrink;
+    if (!moving) largestMotion_ = std::max(largestMotion_, e);
+    const double eStar = std::max(largestMotion_, e);
+    // Both bounds are 2 e plus a strain part (header): the lists are stale when the smaller exceeds the skin.
+    constexpr double never = std::numeric_limits<double>::infinity();
+    const double displacement = shearExact_ ? g * (2.0 * aMax_ + 4.0 * e)
+                                : g < 1.0   ? g * (2.0 * aMax_ + 4.0 * e) / (1.0 - g)
+                                            : never;
+    const double distance = h < 1.0 ? 2.0 * eStar * g + h * (2.0 * aMax_ + skin_) : never;
+    const double strainPart = std::min(displacement, distance), motion = 2.0 * e;
+    const bool stale = motion + strainPart > skin_;
+    if (stale) staleCause_ = strainPart > motion ? StaleCause::strain : StaleCause::motion;
     return stale;
 }
 
-double ContactCandidates::skinFor(double nonAffine, double strain) const
+double ContactCandidates::skinFor(double nonAffine, FlowStrain step) const
 {
-    const double g = std::min(strain, 0.5);
-    return std::max(baseSkin_, 1.25 * (2.0 * nonAffine + g * (2.0 * aMax_ + 4.0 * nonAffine) / (1.0 - g)));
+    // The smaller skin of the two bounds of staleAfter for lists built now (e = e* = nonAffine), a quarter more.
+    const double g = std::min(step.gradient, 0.5), h = std::min(step.shrink, 0.5), n = nonAffine;
+    const double displacement = 2.0 * n + g * (2.0 * aMax_ + 4.0 * n) / (1.0 - g);
+    const double distance = (2.0 * n * (1.0 + g) + 2.0 * aMax_ * h) / (1.0 - h);
+    return std::max(baseSkin_, 1.25 * std::min(displacement, distance));
 }
 
 void ContactCandidates::rebuild(std::span<const Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
@@ -203,6 +215,8 @@ void ContactCandidates::rebuild(std::span<const Vector3d> x, std::span<const dou
     affine_.assign(x.size(), Vector3d::Zero());
     radius_.assign(radius.begin(), radius.end());
     strain_ = 0.0;
+    shrink_ = 0.0;
+    largestMotion_ = 0.0;
     aMax_ = radius.empty() ? 0.0 : *std::max_element(radius.begin(), radius.end());
     if (contacts_) list_.build(x, radius, fiber, skin_, ring);
 
@@ -355,12 +369,22 @@ template <class Self, class IO> void ContactCandidates::stateFields(Self& self, 
 void ContactCandidates::saveState(StateWriter& out) const
 {
     stateFields(*this, StateSaver(out, "candidates/"));
+    out.putValue("candidates/shrink", shrink_);
+    out.putValue("candidates/largestMotion", largestMotion_);
     list_.saveState(out);
 }
 
 void ContactCandidates::loadState(const StateReader& in)
 {
     stateFields(*this, StateLoader(in, "candidates/"));
+    // Checkpoints from before the distance bound (2026-12-21) lack its state: shrink 1 leaves the
+    // displacement bound alone in charge until the next build.
+    shrink_ = 1.0;
+    largestMotion_ = 0.0;
+    if (in.has("candidates/shrink")) in.getValue("candidates/shrink", shrink_);
+    if (in.has("candidates/largestMotion")) in.getValue("candidates/largestMotion", largestMotion_);
+    if (!(shrink_ >= 0.0) || !(largestMotion_ >= 0.0) || !std::isfinite(shrink_) || !std::isfinite(largestMotion_))
+        in.fail("entries 'candidates/shrink' and 'candidates/largestMotion' must be finite and not negative");
     list_.loadState(in);
     const std::size_t n = xBuild_.size();
     if (n == 0) return; // a rebuild is due

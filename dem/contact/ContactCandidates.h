@@ -30,6 +30,15 @@ namespace fnz::dem {
 enum class StaleCause { unbuilt, meshWall, motion, strain };
 inline constexpr int staleCauseCount = 4;
 
+// The flow's strain over a stretch of time, two ways (dimensionless): the integral of a bound of |L|
+// (how far two points' separation vector can turn and stretch) and of a bound of -lambda_min(D) (how far
+// their distance can shrink; at most the first, half of it in simple shear). Flow::gradientBound,
+// shrinkBound.
+struct FlowStrain {
+    double gradient = 0.0;
+    double shrink = 0.0;
+};
+
 class ContactCandidates {
 public:
     // skin: m; contacts: sphere pairs wanted; walls: number of plane walls; simpleShear: the flow is simple
@@ -38,20 +47,27 @@ public:
     ContactCandidates(const Domain& domain, double skin, bool contacts, std::size_t walls, bool simpleShear,
                       const mesh::WallSurface* meshWall = nullptr);
 
-    // The affine part of the motion over the coming step: fluid velocity u at the spheres, bound of |L|.
-    void advanceAffine(std::span<const Eigen::Vector3d> u, double shearRate, double dt);
-    // True when a pair outside the lists could touch: with e the largest displacement since the build
-    // minus the affine one and g the shear strain since then, when 2 e + g (2 a_max + 4 e) exceeds the skin
-    // (simple shear: two spheres' affine motions differ by g times their z separation along x, which
-    // changes by the non-affine motion only; a sampled field: the separation itself grows by at most
-    // 1/(1 - g)); or when a sphere that was no mesh-wall candidate has moved (affine motion included)
-    // within half the skin of the wall.
+    // The affine part of the motion over the coming step: fluid velocity u at the spheres, the step's strain.
+    void advanceAffine(std::span<const Eigen::Vector3d> u, FlowStrain step, double dt);
+    // True when a pair outside the lists could touch, by two bounds that must both fail (either alone keeps
+    // every pair of spheres i, j listed that can come within a_i + a_j). With e the largest displacement
+    // since the build minus the affine one (e* the largest e seen at any step since), g and h the strains
+    // (FlowStrain) since the build:
+    // - displacement: 2 e + g (2 a_max + 4 e) > skin (simple shear: two spheres' affine motions differ by
+    //   g times their z separation along x, which changes by the non-affine motion only; a sampled field:
+    //   the separation itself grows by at most 1/(1 - g), so g (...)/(1 - g));
+    // - distance: 2 e + 2 e* g + h (2 a_max + skin) > skin (or h >= 1): s = r - (E_j - E_i), the separation
+    //   less the non-affine displacements, changes by u(x_j) - u(x_i) = Lbar r at each step (Lbar the mean
+    //   of L on the segment), so |s| shrinks at most at h's rate times |s| plus g's times 2 e*, from at least
+    //   a_i + a_j + skin for an unlisted pair; |r| >= |s| - 2 e. dem/README.md, "Contacts and walls".
+    // Or when a sphere that was no mesh-wall candidate has moved (affine motion included) within half the
+    // skin of the wall.
     // (Mesh wall: spheres that have moved their wall budget are queried again, see staleAfter.)
-    bool stale(std::span<const Eigen::Vector3d> x) { return staleAfter(x, {}, {}, 0.0); }
+    bool stale(std::span<const Eigen::Vector3d> x) { return staleAfter(x, {}, {}, {}); }
     // Whether the lists would be stale after the spheres moved on by `move` (per sphere, m), of which the
-    // flow's own motion is `flowMove`, with shear strain `strain` (empty spans: no motion).
+    // flow's own motion is `flowMove`, with the step's strain (empty spans: no motion).
     bool staleAfter(std::span<const Eigen::Vector3d> x, std::span<const Eigen::Vector3d> move,
-                    std::span<const Eigen::Vector3d> flowMove, double strain);
+                    std::span<const Eigen::Vector3d> flowMove, FlowStrain step);
     // Why the last verdict of stale()/staleAfter() that said stale did so.
     StaleCause staleCause() const { return staleCause_; }
     // New lists at positions x, with the base skin or (skin > 0) a larger one until the next rebuild.
@@ -70,8 +86,8 @@ public:
     // Whether pairs of one fiber can be candidates (self-contact on); without it every pair is of two fibers.
     bool selfContact() const { return list_.selfContactGap() > 0; }
     // The skin that keeps lists built now valid over a step moving the spheres by at most `nonAffine` (m)
-    // relative to the flow with shear strain `strain`; and the largest skin minimum images allow (m).
-    double skinFor(double nonAffine, double strain) const;
+    // relative to the flow with the step's strain; and the largest skin minimum images allow (m).
+    double skinFor(double nonAffine, FlowStrain step) const;
     double largestSkin() const { return largestSkin_; }
     // After spheres were removed or reordered (oldToNew[k]: new index of old sphere k, -1: gone): removal
     // that keeps the others' order drops the gone spheres' candidates and renumbers the rest (the lists stay
@@ -140,7 +156,9 @@ private:
     std::vector<double> radius_;          // sphere radii at the build (for the mesh-wall staleness test)
     std::vector<Eigen::Vector3d> xBuild_; // positions at the last rebuild (empty: rebuild due)
     std::vector<Eigen::Vector3d> affine_; // the flow's displacement of each sphere since then
-    double strain_ = 0.0;
+    double strain_ = 0.0;        // FlowStrain::gradient since the build
+    double shrink_ = 0.0;        // FlowStrain::shrink since the build
+    double largestMotion_ = 0.0; // e*: the largest non-affine displacement at a step since the build (m)
     double aMax_ = 0.0;
     StaleCause staleCause_ = StaleCause::unbuilt;
     bool affineTracked_ = false; // simple shear or a sampled field

@@ -283,8 +283,13 @@ void Engine::trackAffineMotion()
     if (!candidates_) return;
     const FoamField* foam = scene_.flow.foam();
     const bool jumps = foam && foam->settings().scheme == mesh::Scheme::cell;
-    const double rate = foam ? foam->maxGradient() : scene_.flow.effectiveShearRate();
-    if (!jumps) candidates_->advanceAffine(u_, rate * scene_.flow.rateFactor(time_), plan_.deltaT);
+    if (!jumps) candidates_->advanceAffine(u_, flowStrain(time_, plan_.deltaT), plan_.deltaT);
+}
+
+FlowStrain Engine::flowStrain(double t, double dt) const
+{
+    const double f = scene_.flow.rateFactor(t) * dt;
+    return {scene_.flow.gradientBound() * f, scene_.flow.shrinkBound() * f};
 }
 
 ContactInputs Engine::contactInputs() const
@@ -531,7 +536,7 @@ bool Engine::constrainedMotion(double t0, double dt, bool last)
     std::vector<Vector3d>& flowMove = work_->flowMove;
     move.resize(s.size());
     flowMove.resize(s.size());
-    const double strain = scene_.flow.effectiveShearRate() * scene_.flow.rateFactor(t0) * dt;
+    const FlowStrain strain = flowStrain(t0, dt);
     // The end positions of the free motion: lists they outrun are rebuilt before the solve (the constrained
     // motion is close to it), so that a rebuild rarely costs a second solve below.
     const auto stepMotion = [&](const std::vector<RigidPose>& pose) {

@@ -171,6 +171,8 @@ private:
     // watchdog and the step's start positions see the unwrapped motion).
     void updateNeighbors(bool wrap = true);
     void rebuildCandidates(double skin = 0.0, StaleCause cause = StaleCause::unbuilt);
+    // The flow's strain bounds over [t, t + dt] (ContactCandidates' staleness bounds).
+    FlowStrain flowStrain(double t, double dt) const;
     // Each sphere's ring index along its fiber (ring_), for self-contact.
     void updateRings();
     // Flow at every sphere at time t, the drag coefficients there and the plane walls' velocities.

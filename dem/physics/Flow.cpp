@@ -57,6 +57,18 @@ double Flow::effectiveShearRate() const
     return fnz::dem::effectiveShearRate(sampleFlowAt(Flow{field, 0.0}, 1.0, Eigen::Vector3d::Zero()).L);
 }
 
+double Flow::gradientBound() const
+{
+    if (const FoamField* f = foam()) return f->maxGradient();
+    return sampleFlowAt(Flow{field, 0.0}, 1.0, Eigen::Vector3d::Zero()).L.norm();
+}
+
+double Flow::shrinkBound() const
+{
+    if (const FoamField* f = foam()) return f->maxShrinkRate();
+    return fnz::dem::shrinkRate(sampleFlowAt(Flow{field, 0.0}, 1.0, Eigen::Vector3d::Zero()).L);
+}
+
 double Flow::speedScale(double radius) const
 {
     if (const FoamField* f = foam()) return f->maxSpeed();

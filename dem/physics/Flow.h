@@ -49,6 +49,11 @@ struct Flow {
     double rateFactor(double t) const { return rampTime > 0.0 && t < rampTime ? t / rampTime : 1.0; }
     // Effective shear rate sqrt(2 D:D) of the full-rate flow (README.md, Architecture; a foam field: its largest), 1/s.
     double effectiveShearRate() const;
+    // Bounds over the domain of the full-rate flow's |L| (Frobenius) and of its shrink rate -lambda_min(D)
+    // (mesh::shrinkRate), 1/s: a foam field's largest (FoamField::maxGradient, maxShrinkRate), an analytic
+    // flow's (uniform L).
+    double gradientBound() const;
+    double shrinkBound() const;
     // Largest fluid speed over points within `radius` of the origin (a foam field: anywhere; for runaway
     // checks), m/s.
     double speedScale(double radius) const;
@@ -69,6 +74,7 @@ FlowSample sampleFlowAt(const Flow& flow, double t, const Eigen::Vector3d& x);
 // omega_f = curl(u)/2 and the effective shear rate sqrt(2 D:D) of a velocity gradient: the definitions the
 // postprocessor's Folgar-Tucker uses too (mesh/sampling/VelocityGradient.h).
 using mesh::effectiveShearRate;
+using mesh::shrinkRate;
 using mesh::fluidAngularVelocity;
 
 } // namespace fnz::dem

@@ -99,7 +99,9 @@ FoamField::FoamField(const FoamFlowSettings& settings) : settings_(settings)
     for (const std::vector<Vector3d>* corners : {&mesh_->cellCentres(), &mesh_->faceCentres(), &mesh_->points()})
         for (const Vector3d& x : *corners) {
             const mesh::FlowSampler::Sample s = sampler_->sample(x);
-            if (s.inside) maxGradient_ = std::max(maxGradient_, s.gradU.norm());
+            if (!s.inside) continue;
+            maxGradient_ = std::max(maxGradient_, s.gradU.norm());
+            maxShrinkRate_ = std::max(maxShrinkRate_, mesh::shrinkRate(s.gradU));
         }
     if (!(maxSpeed_ > 0.0))
         throw InputError(U_->file + ": the velocity field is zero everywhere: expected a converged flow");

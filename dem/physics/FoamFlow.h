@@ -65,6 +65,8 @@ public:
     // 1/s, largest |L| (Frobenius, >= the spectral norm) over the cell centres, face centres and points: the
     // corners of the tets in which every scheme but `cell` interpolates L linearly, so a bound on |L| anywhere.
     double maxGradient() const { return maxGradient_; }
+    // 1/s, largest shrinkRate(L) = -lambda_min(D) over the same points (mesh/sampling/VelocityGradient.h).
+    double maxShrinkRate() const { return maxShrinkRate_; }
     bool inside(const Eigen::Vector3d& x) const;
 
 private:
@@ -76,7 +78,7 @@ private:
     std::unique_ptr<mesh::WallSurface> wall_;
     NozzleGeometry geometry_;
     std::optional<nozzle::NozzleGeometry> nozzle_;
-    double maxShearRate_ = 0.0, maxSpeed_ = 0.0, crossingTime_ = 0.0, maxGradient_ = 0.0;
+    double maxShearRate_ = 0.0, maxSpeed_ = 0.0, crossingTime_ = 0.0, maxGradient_ = 0.0, maxShrinkRate_ = 0.0;
 };
 
 // Points below the outlet plane (fibers on their way out) see the flow just above it: the capillary flow

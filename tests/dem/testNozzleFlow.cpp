@@ -14,10 +14,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numeric>
 #include <numbers>
+#include <random>
 #include <sstream>
 
 namespace {
@@ -169,7 +171,7 @@ TEST_CASE("a sphere gliding along the mesh wall keeps the lists; one approaching
     for (int k = 1; k <= steps; ++k) {
         // Carried by a flow along the wall (its own motion affine: no pair term).
         const std::vector<Vector3d> u{Vector3d(0.0, 0.0, glide / steps / 1e-3)};
-        candidates.advanceAffine(u, 0.0, 1e-3);
+        candidates.advanceAffine(u, {}, 1e-3);
         x[0] = atGap(3.0 * skin, 0.5e-3 + glide * k / steps);
         INFO("glide step " << k);
         REQUIRE_FALSE(candidates.stale(x));
@@ -181,7 +183,7 @@ TEST_CASE("a sphere gliding along the mesh wall keeps the lists; one approaching
     approach.rebuild(x, r, fiber, {});
     const auto moveTo = [&](const Vector3d& to) {
         const std::vector<Vector3d> u{(to - x[0]) / 1e-3};
-        approach.advanceAffine(u, 0.0, 1e-3);
+        approach.advanceAffine(u, {}, 1e-3);
         x[0] = to;
     };
     moveTo(atGap(0.55 * skin, z)); // moved 2.45 skins toward the wall since the query
@@ -421,8 +423,81 @@ TEST_CASE("lists go stale for a sphere come near the mesh wall, not for one glid
         candidates.rebuild(x, r, fiber, {});
         REQUIRE(candidates.wallSphere().empty());
         INFO("move " << move.transpose());
-        CHECK(!candidates.staleAfter(x, std::vector<Vector3d>{0.4 * move}, {}, 0.0)); // 2 e = 0.96 skin
-        CHECK(candidates.staleAfter(x, std::vector<Vector3d>{move}, {}, 0.0));
+        CHECK(!candidates.staleAfter(x, std::vector<Vector3d>{0.4 * move}, {}, {})); // 2 e = 0.96 skin
+        CHECK(candidates.staleAfter(x, std::vector<Vector3d>{move}, {}, {}));
         CHECK(candidates.staleCause() == cause);
     }
+}
+
+TEST_CASE("in the pipe's sampled Poiseuille flow the contact lists miss no touching pair", "[dem][foam][neighbors]")
+{
+    // 200 pairs of spheres (a = 5 um, skin 2 um) between r = 0.12 and 0.19 mm (shear rates near the wall's),
+    // each pair's second sphere just outside the cutoff in a random direction, move with the sampled flow
+    // (the mesh's non-linear interpolant) plus a random jitter of 0.5 % of the skin per step, 0.01 strain
+    // per step at the field's largest |L|. At every step every touching pair (brute force) must be listed;
+    // the lists are rebuilt only when stale() says so.
+    fnz::test::TempDir tmp("demFoamListsPoiseuille");
+    const fs::path dir = pipeCase(tmp);
+    const fnz::dem::FoamField field(fnz::dem::FoamFlowSettings{dir});
+    const double a = 5e-6, skin = 2e-6, G = field.maxGradient(), H = field.maxShrinkRate(), dt = 0.01 / G;
+    INFO("largest |L| " << G << " 1/s, largest shrink rate " << H << " 1/s");
+    // Hagen-Poiseuille: gammaDot_wall = 4 Q/(pi R^3), shrink rate half of it; the interpolant's corners may
+    // exceed it a little.
+    const double wall = 4.0 * pipeFlowRate / (std::numbers::pi * std::pow(pipeRadius, 3));
+    CHECK(G >= wall);
+    CHECK(G <= 1.5 * wall);
+    CHECK(H / G == Approx(0.5).margin(0.05));
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    std::vector<Vector3d> x;
+    const auto randomDirection = [&] {
+        const double cz = 2.0 * u01(rng) - 1.0, phi = 2.0 * std::numbers::pi * u01(rng), s = std::sqrt(1.0 - cz * cz);
+        return Vector3d(s * std::cos(phi), s * std::sin(phi), cz);
+    };
+    for (int k = 0; k < 200; ++k) {
+        const double r = 0.12e-3 + 0.07e-3 * u01(rng), phi = 2.0 * std::numbers::pi * u01(rng);
+        const Vector3d p(r * std::cos(phi), r * std::sin(phi), 0.6e-3 + 0.4e-3 * u01(rng));
+        x.push_back(p);
+        x.push_back(p + (2.0 * a + skin) * 1.001 * randomDirection());
+    }
+    const std::vector<double> radius(x.size(), a);
+    std::vector<int> fiber(x.size());
+    std::iota(fiber.begin(), fiber.end(), 0);
+    fnz::dem::ContactCandidates c(fnz::dem::Domain{}, skin, true, 0, false, &field.wall());
+    c.rebuild(x, radius, fiber, {});
+    const auto listed = [&](int i, int j) {
+        const fnz::dem::PairList& p = c.pairs();
+        for (int e = p.incidentStart[i]; e < p.incidentStart[i + 1]; ++e)
+            if (std::minmax(p.i[p.incident[e]], p.j[p.incident[e]]) == std::minmax(i, j)) return true;
+        return false;
+    };
+    long builds = 1, touching = 0;
+    const int steps = 300;
+    for (int step = 0; step < steps; ++step) {
+        if (c.stale(x)) {
+            c.rebuild(x, radius, fiber, {});
+            ++builds;
+        }
+        for (std::size_t i = 0; i < x.size(); ++i)
+            for (std::size_t j = i + 1; j < x.size(); ++j)
+                if ((x[j] - x[i]).norm() < 2.0 * a) {
+                    ++touching;
+                    INFO("step " << step << ", pair " << i << " " << j);
+                    REQUIRE(listed(int(i), int(j)));
+                }
+        std::vector<Vector3d> flow(x.size());
+        for (std::size_t k = 0; k < x.size(); ++k) {
+            const fnz::mesh::FlowSampler::Sample s = field.sampler().sample(x[k]);
+            REQUIRE(s.inside);
+            flow[k] = s.u;
+        }
+        c.advanceAffine(flow, {G * dt, H * dt}, dt);
+        for (std::size_t k = 0; k < x.size(); ++k) x[k] += dt * flow[k] + 0.005 * skin * randomDirection();
+    }
+    INFO(builds << " builds in " << steps << " steps, " << touching << " touching pair-steps");
+    CHECK(touching > 100);
+    // The distance bound lasts until h (2 a + skin) = skin less the jitter's share: h = 1/6 at 0.005 a step,
+    // 33 steps without jitter (measured: 11 builds). The displacement bound alone, g (2 a)/(1 - g) = skin,
+    // would last 17 steps: 18 builds.
+    CHECK(builds <= 13);
 }

@@ -14,7 +14,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <map>
+#include <numeric>
+#include <numbers>
 #include <random>
 #include <set>
 #include <sstream>
@@ -363,7 +366,7 @@ TEST_CASE("contact lists extended by entering spheres and cut by leaving ones mi
         // contact law here), which only makes more pairs to check.
         std::vector<Vector3d> flow(x.size());
         for (std::size_t k = 0; k < x.size(); ++k) flow[k] = Vector3d(gammaDot * x[k].z(), 0, 0);
-        c.advanceAffine(flow, gammaDot, dt);
+        c.advanceAffine(flow, {gammaDot * dt, 0.5 * gammaDot * dt}, dt); // simple shear shrinks at gammaDot/2
         for (std::size_t k = 0; k < x.size(); ++k) {
             affine[k] += dt * flow[k];
             x[k] += dt * flow[k] + jitter * Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
@@ -412,8 +415,9 @@ TEST_CASE("contact lists extended by entering spheres and cut by leaving ones mi
 
 TEST_CASE("a stale verdict names its cause: no lists, the flow's strain or the motion relative to it", "[dem][neighbors]")
 {
-    // Two spheres of radius a, skin 0.43 a, simple shear (the bound 2 e + g (2 a + 4 e) > skin, e the
-    // largest motion relative to the flow, g the strain since the build).
+    // Two spheres of radius a, skin 0.43 a, simple shear (strains g = gammaDot t of |L| and h = g/2 of the
+    // shrink rate). ContactCandidates::staleAfter: stale when 2 e + min(g (2 a + 4 e), 2 e* g + h (2 a + skin))
+    // exceeds the skin, e the largest motion relative to the flow, e* its largest since the build.
     using fnz::dem::StaleCause;
     const double a = 1e-6, skin = 0.43e-6, gammaDot = 10.0, dt = 1e-3;
     std::vector<Vector3d> x{Vector3d(0, 0, 0), Vector3d(0, 0, 3e-6)};
@@ -424,17 +428,18 @@ TEST_CASE("a stale verdict names its cause: no lists, the flow's strain or the m
     CHECK(c.staleCause() == StaleCause::unbuilt);
     const std::vector<Vector3d> start = x;
 
-    // 1. Motion with the flow only: e = 0, stale once g 2 a > skin, g = 0.215: after 22 steps of 0.01.
+    // 1. Motion with the flow only (e = 0): the distance bound h (2 a + skin) > skin, g > 0.354, after 36
+    //    steps of 0.01 (the displacement bound alone, 2 a g > skin, would say 22).
     c.rebuild(x, radius, fiber, {});
     int steps = 0;
     while (!c.stale(x) && steps < 100) {
         std::vector<Vector3d> flow(x.size());
         for (std::size_t k = 0; k < x.size(); ++k) flow[k] = Vector3d(gammaDot * x[k].z(), 0, 0);
-        c.advanceAffine(flow, gammaDot, dt);
+        c.advanceAffine(flow, {gammaDot * dt, 0.5 * gammaDot * dt}, dt);
         for (std::size_t k = 0; k < x.size(); ++k) x[k] += dt * flow[k];
         ++steps;
     }
-    CHECK(steps == 22);
+    CHECK(steps == 36);
     CHECK(c.staleCause() == StaleCause::strain);
 
     // 2. No flow, one sphere moving 0.01 um a step: stale once 2 e > skin, e = 0.215 um: after 22 steps.
@@ -442,27 +447,28 @@ TEST_CASE("a stale verdict names its cause: no lists, the flow's strain or the m
     c.rebuild(x, radius, fiber, {});
     steps = 0;
     while (!c.stale(x) && steps < 100) {
-        c.advanceAffine(std::vector<Vector3d>(x.size(), Vector3d::Zero()), 0.0, dt);
+        c.advanceAffine(std::vector<Vector3d>(x.size(), Vector3d::Zero()), {}, dt);
         x[0].x() += 0.01e-6;
         ++steps;
     }
     CHECK(steps == 22);
     CHECK(c.staleCause() == StaleCause::motion);
 
-    // 3. Both: the larger part names it. Strain 0.1 (2 g a = 0.2 um) with a motion of 0.1 um (2 e = 0.2 um,
-    //    plus 4 g e = 0.04 um on the strain side): stale by strain; strain 0.05 with e = 0.16 um (0.32 against
-    //    0.132 um): by motion.
+    // 3. Both: the larger part names it. Strain 0.26 with a motion of 0.05 um: 2 e = 0.1 um against the
+    //    distance bound's 2 e g + h (2 a + skin) = 0.342 um (total 0.442): by strain; strain 0.05 with e =
+    //    0.18 um: 0.36 against 0.079 um (0.439): by motion. Without the motion neither is stale.
     for (const auto& [strain, motion, cause] :
-         {std::tuple{0.1, 0.1e-6, StaleCause::strain}, std::tuple{0.05, 0.16e-6, StaleCause::motion}}) {
+         {std::tuple{0.26, 0.05e-6, StaleCause::strain}, std::tuple{0.05, 0.18e-6, StaleCause::motion}}) {
         x = start;
         c.rebuild(x, radius, fiber, {});
         const std::vector<Vector3d> none(x.size(), Vector3d::Zero());
         std::vector<Vector3d> move = none;
         move[1] = Vector3d(0, motion, 0);
+        const fnz::dem::FlowStrain step{strain, 0.5 * strain};
         INFO("strain " << strain << ", motion " << motion);
-        CHECK(c.staleAfter(x, move, none, strain));
+        CHECK(c.staleAfter(x, move, none, step));
         CHECK(c.staleCause() == cause);
-        CHECK(!c.staleAfter(x, none, none, strain)); // the strain part alone stays below the skin
+        CHECK(!c.staleAfter(x, none, none, step));
     }
 
     // 4. A sphere the lists were not told of.
@@ -470,4 +476,47 @@ TEST_CASE("a stale verdict names its cause: no lists, the flow's strain or the m
     x.push_back(Vector3d(1e-5, 0, 0));
     CHECK(c.stale(x));
     CHECK(c.staleCause() == StaleCause::unbuilt);
+}
+
+TEST_CASE("in simple shear the lists last until an unlisted pair could just touch, and none does", "[dem][neighbors]")
+{
+    // Pairs of spheres (radius a, skin 0.4 a) whose centres start just outside the cutoff 2 a + skin, in 2,000
+    // directions spread over the sphere, carried by the shear exactly (no motion relative to it): none may
+    // come within 2 a before stale() says so, and the lists should not go stale much earlier than one does.
+    // Simple shear deforms by F = [[1, g], [0, 1]] in the x-z plane: the shortest |F r| is s_min(g) |r|,
+    // s_min^2 = 1 + g^2/2 - g sqrt(1 + g^2/4). The distance bound goes stale at h = g/2 = skin/(2 a + skin)
+    // (g = 0.333; first at g = 0.34 in steps of 0.01), where the closest pair is 2.4 a s_min(0.34) = 2.026 a:
+    // 6.6 % of the skin from touching (the displacement bound alone, at g = 0.2, would leave 2.17 a: 43 %).
+    const double a = 1e-6, skin = 0.4e-6, gammaDot = 10.0, dt = 1e-3;
+    std::vector<Vector3d> x;
+    const std::vector<double> radius(4000, a);
+    std::vector<int> fiber(4000);
+    std::iota(fiber.begin(), fiber.end(), 0);
+    const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+    for (int k = 0; k < 2000; ++k) {
+        const double cz = 1.0 - (k + 0.5) / 1000.0, s = std::sqrt(1.0 - cz * cz);
+        const Vector3d dir(s * std::cos(golden * k), s * std::sin(golden * k), cz);
+        const Vector3d base(k * 1e-4, 0.0, 0.0); // pairs far apart from each other
+        x.push_back(base);
+        x.push_back(base + (2.0 * a + skin) * (1.0 + 1e-9) * dir);
+    }
+    fnz::dem::ContactCandidates c(fnz::dem::Domain{}, skin, true, 0, true);
+    c.rebuild(x, radius, fiber, {});
+    REQUIRE(c.pairs().size() == 0);
+    double closest = 0.0;
+    int steps = 0;
+    for (;; ++steps) {
+        closest = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < x.size(); k += 2) closest = std::min(closest, (x[k + 1] - x[k]).norm());
+        if (c.stale(x)) break;
+        REQUIRE(closest > 2.0 * a); // not stale, so nothing may touch
+        std::vector<Vector3d> flow(x.size());
+        for (std::size_t k = 0; k < x.size(); ++k) flow[k] = Vector3d(gammaDot * x[k].z(), 0, 0);
+        c.advanceAffine(flow, {gammaDot * dt, 0.5 * gammaDot * dt}, dt);
+        for (std::size_t k = 0; k < x.size(); ++k) x[k] += dt * flow[k];
+    }
+    INFO("stale after " << steps << " steps; closest pair " << closest / a << " a");
+    CHECK(steps == 34); // h = 0.17 > 0.4/2.4 first at g = 0.34
+    CHECK(c.staleCause() == fnz::dem::StaleCause::strain);
+    CHECK((closest - 2.0 * a) / skin == Approx(0.066).margin(0.02));
 }
