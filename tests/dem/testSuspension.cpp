@@ -5,6 +5,7 @@
 // the hard-contact limit as the contact modulus grows.
 #include "DemTestSupport.h"
 #include "Engine.h"
+#include "Flow.h"
 #include "InputError.h"
 #include "ContactCandidates.h"
 #include "NeighborList.h"
@@ -519,4 +520,39 @@ TEST_CASE("in simple shear the lists last until an unlisted pair could just touc
     CHECK(steps == 34); // h = 0.17 > 0.4/2.4 first at g = 0.34
     CHECK(c.staleCause() == fnz::dem::StaleCause::strain);
     CHECK((closest - 2.0 * a) / skin == Approx(0.066).margin(0.02));
+}
+
+TEST_CASE("the shrink rate bounds how fast a flow shortens any line element", "[dem][neighbors]")
+{
+    // d|r|/dt / |r| = r.L r / |r|^2 = r.D r / |r|^2 >= -shrinkRate(L) for every r, with equality along D's
+    // eigenvector of the lowest eigenvalue: closed forms for the basic flows, and random gradients
+    // against the smallest r.L r over many random directions.
+    using fnz::dem::shrinkRate;
+    Eigen::Matrix3d shear = Eigen::Matrix3d::Zero();
+    shear(0, 2) = 7.0; // v_x = 7 z
+    CHECK(shrinkRate(shear) == Approx(3.5).epsilon(1e-14));
+    CHECK(shrinkRate(Vector3d(-1.0, -1.0, 2.0).asDiagonal().toDenseMatrix()) == Approx(1.0).epsilon(1e-14)); // uniaxial, rate 2
+    CHECK(shrinkRate(Vector3d(3.0, -3.0, 0.0).asDiagonal().toDenseMatrix()) == Approx(3.0).epsilon(1e-14));  // planar
+    Eigen::Matrix3d spin = Eigen::Matrix3d::Zero();
+    spin(0, 1) = 2.0;
+    spin(1, 0) = -2.0;
+    CHECK(shrinkRate(spin) == 0.0); // rotation shortens nothing
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> n01;
+    for (int trial = 0; trial < 50; ++trial) {
+        Eigen::Matrix3d l;
+        for (int k = 0; k < 9; ++k) l(k / 3, k % 3) = n01(rng);
+        l -= l.trace() / 3.0 * Eigen::Matrix3d::Identity(); // incompressible
+        const double s = shrinkRate(l);
+        double fastest = 0.0;
+        for (int k = 0; k < 20000; ++k) {
+            const Vector3d r = Vector3d(n01(rng), n01(rng), n01(rng)).normalized();
+            fastest = std::max(fastest, -r.dot(l * r));
+        }
+        INFO("trial " << trial << ": shrink rate " << s << ", fastest sampled " << fastest);
+        CHECK(fastest <= s * (1.0 + 1e-12));
+        CHECK(fastest >= 0.99 * s);
+        CHECK(s <= l.norm());
+        CHECK(s <= std::sqrt(2.0 / 3.0) * (0.5 * (l + l.transpose())).norm() * (1.0 + 1e-12));
+    }
 }
