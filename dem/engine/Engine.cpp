@@ -189,8 +189,12 @@ void Engine::step()
     lap(phases_.flow);
     accumulateLoads();
     lap(phases_.loads);
+    const double buildsBefore = buildSeconds_;
     integrate();
     lap(phases_.motion);
+    // List builds the motion asked for (a step outrunning the lists) belong to the neighbours' share.
+    phases_.motion -= buildSeconds_ - buildsBefore;
+    phases_.neighbors += buildSeconds_ - buildsBefore;
     if (!wallTally_.empty()) tallyWallLoads();
     trackAffineMotion();
     time_ = static_cast<double>(step_ + 1) * plan_.deltaT; // no drift from summing dt
@@ -230,12 +234,14 @@ void Engine::updateRings()
 
 void Engine::rebuildCandidates(double skin, StaleCause cause)
 {
+    const auto start = std::chrono::steady_clock::now();
     law_->beforeRebuild(*candidates_);
     updateRings();
     candidates_->rebuild(store_.spheres.x, store_.spheres.radius, store_.spheres.fiber, walls_, skin, ring_);
     law_->afterRebuild(*candidates_);
     ++contactStats_.neighborBuilds;
     ++listBuildCauses_[static_cast<std::size_t>(cause)];
+    buildSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 void Engine::listInsertedSpheres()

@@ -56,10 +56,11 @@ struct ContactStats {
 // Wall time of step()'s phases over the run so far (s, this process: not checkpointed): the profile the run
 // summary prints.
 struct PhaseTimes {
-    double neighbors = 0.0;    // periodic wrap and candidate lists
+    double neighbors = 0.0;    // periodic wrap and candidate lists (every list build, also those of the motion)
     double flow = 0.0;         // flow sampling at every sphere, drag coefficients
     double loads = 0.0;        // explicit contact laws' loads (constraint laws solve inside motion)
-    double motion = 0.0;       // the scheme's update (with the constraint solve and bond loads)
+    double motion = 0.0;       // the scheme's update (with the constraint solve and bond loads; its list builds
+                               // are counted in neighbors)
     double bookkeeping = 0.0;  // wall tally, affine tracking, breakage, fiber observables, watchdog
     double boundary = 0.0;     // fibers leaving and entering the nozzle between steps (NozzleBoundary)
     double total() const { return neighbors + flow + loads + motion + bookkeeping + boundary; }
@@ -246,6 +247,7 @@ private:
     ContactStats contactStats_;
     PhaseTimes phases_;
     std::array<long, staleCauseCount> listBuildCauses_{};
+    double buildSeconds_ = 0.0; // wall time of rebuildCandidates in this process (s)
 
     std::vector<double> Sp_, Cr_;                   // drag coefficients per sphere
     bool constantDrag_ = false;                     // Re = 0 (fluid rho 0), constant mu: Sp and Cr never change
