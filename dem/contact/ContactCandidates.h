@@ -25,8 +25,8 @@ namespace fnz::dem {
 
 // What made the lists stale (ContactCandidates::staleCause): no lists for these spheres (first build, a
 // reordering, spheres the lists were not told of); a sphere come near the mesh wall; the spheres' motion
-// relative to the flow (the bound's 2 e part larger than its strain part); the flow's shear strain since the
-// build (the g (2 a_max + 4 e) part larger).
+// relative to the flow (the bound's 2 e part larger than its strain part); the flow's strain since the build
+// (the strain part larger: the smaller of the two bounds' strain parts, see staleAfter).
 enum class StaleCause { unbuilt, meshWall, motion, strain };
 inline constexpr int staleCauseCount = 4;
 

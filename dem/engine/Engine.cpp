@@ -193,8 +193,9 @@ void Engine::step()
     integrate();
     lap(phases_.motion);
     // List builds the motion asked for (a step outrunning the lists) belong to the neighbours' share.
-    phases_.motion -= buildSeconds_ - buildsBefore;
-    phases_.neighbors += buildSeconds_ - buildsBefore;
+    const double buildsInMotion = buildSeconds_ - buildsBefore;
+    phases_.motion -= buildsInMotion;
+    phases_.neighbors += buildsInMotion;
     if (!wallTally_.empty()) tallyWallLoads();
     trackAffineMotion();
     time_ = static_cast<double>(step_ + 1) * plan_.deltaT; // no drift from summing dt

@@ -51,28 +51,35 @@ const FoamField* Flow::foam() const
     return f ? f->field.get() : nullptr;
 }
 
+namespace {
+
+// The full-rate analytic flow at the origin (its L is uniform).
+FlowSample fullRateAtOrigin(const FlowField& field) { return sampleFlowAt(Flow{field, 0.0}, 1.0, Eigen::Vector3d::Zero()); }
+
+} // namespace
+
 double Flow::effectiveShearRate() const
 {
     if (const FoamField* f = foam()) return f->maxShearRate();
-    return fnz::dem::effectiveShearRate(sampleFlowAt(Flow{field, 0.0}, 1.0, Eigen::Vector3d::Zero()).L);
+    return fnz::dem::effectiveShearRate(fullRateAtOrigin(field).L);
 }
 
 double Flow::gradientBound() const
 {
     if (const FoamField* f = foam()) return f->maxGradient();
-    return sampleFlowAt(Flow{field, 0.0}, 1.0, Eigen::Vector3d::Zero()).L.norm();
+    return fullRateAtOrigin(field).L.norm();
 }
 
 double Flow::shrinkBound() const
 {
     if (const FoamField* f = foam()) return f->maxShrinkRate();
-    return fnz::dem::shrinkRate(sampleFlowAt(Flow{field, 0.0}, 1.0, Eigen::Vector3d::Zero()).L);
+    return fnz::dem::shrinkRate(fullRateAtOrigin(field).L);
 }
 
 double Flow::speedScale(double radius) const
 {
     if (const FoamField* f = foam()) return f->maxSpeed();
-    const FlowSample s = sampleFlowAt(Flow{field, 0.0}, 1.0, Eigen::Vector3d::Zero());
+    const FlowSample s = fullRateAtOrigin(field);
     return s.L.norm() * radius;
 }
 

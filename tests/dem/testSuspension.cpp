@@ -30,6 +30,16 @@ using Eigen::Vector3d;
 
 namespace {
 
+// One step dt of simple shear v_x = gammaDot z moving the spheres exactly with the flow (no motion relative
+// to it), recorded in the lists' affine tracking with its strains (|L| = gammaDot, shrink rate gammaDot/2).
+void shearAffinely(fnz::dem::ContactCandidates& c, std::vector<Vector3d>& x, double gammaDot, double dt)
+{
+    std::vector<Vector3d> flow(x.size());
+    for (std::size_t k = 0; k < x.size(); ++k) flow[k] = Vector3d(gammaDot * x[k].z(), 0, 0);
+    c.advanceAffine(flow, {gammaDot * dt, 0.5 * gammaDot * dt}, dt);
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] += dt * flow[k];
+}
+
 std::string suspension(double volumeFraction, unsigned seed, const Vector3d& box, const std::string& extra = "",
                        const std::string& time = "endTime 0.01; writeInterval 0.01; deltaT auto;")
 {
@@ -434,10 +444,7 @@ TEST_CASE("a stale verdict names its cause: no lists, the flow's strain or the m
     c.rebuild(x, radius, fiber, {});
     int steps = 0;
     while (!c.stale(x) && steps < 100) {
-        std::vector<Vector3d> flow(x.size());
-        for (std::size_t k = 0; k < x.size(); ++k) flow[k] = Vector3d(gammaDot * x[k].z(), 0, 0);
-        c.advanceAffine(flow, {gammaDot * dt, 0.5 * gammaDot * dt}, dt);
-        for (std::size_t k = 0; k < x.size(); ++k) x[k] += dt * flow[k];
+        shearAffinely(c, x, gammaDot, dt);
         ++steps;
     }
     CHECK(steps == 36);
@@ -511,10 +518,7 @@ TEST_CASE("in simple shear the lists last until an unlisted pair could just touc
         for (std::size_t k = 0; k < x.size(); k += 2) closest = std::min(closest, (x[k + 1] - x[k]).norm());
         if (c.stale(x)) break;
         REQUIRE(closest > 2.0 * a); // not stale, so nothing may touch
-        std::vector<Vector3d> flow(x.size());
-        for (std::size_t k = 0; k < x.size(); ++k) flow[k] = Vector3d(gammaDot * x[k].z(), 0, 0);
-        c.advanceAffine(flow, {gammaDot * dt, 0.5 * gammaDot * dt}, dt);
-        for (std::size_t k = 0; k < x.size(); ++k) x[k] += dt * flow[k];
+        shearAffinely(c, x, gammaDot, dt);
     }
     INFO("stale after " << steps << " steps; closest pair " << closest / a << " a");
     CHECK(steps == 34); // h = 0.17 > 0.4/2.4 first at g = 0.34
