@@ -189,6 +189,10 @@ std::string runSummaryText(const Engine& engine, const RunSummary& sum, const Ru
         s << "fiberDEM: list builds of this process by cause: " << by(StaleCause::strain) << " the flow's strain, "
           << by(StaleCause::motion) << " motion relative to the flow, " << by(StaleCause::meshWall) << " near the mesh wall, "
           << by(StaleCause::unbuilt) << " no lists (first build, reordering)\n";
+        if (const Engine::SortStats& sorted = engine.sortStats(); scene.contacts.sortInterval > 0)
+            s << "fiberDEM: spatial sorts of this process (every " << scene.contacts.sortInterval
+              << " steps, contacts/sortInterval): " << sorted.sorts << " changed the order, "
+              << sorted.seconds << " s\n";
         s << "fiberDEM: " << engine.contactLaw()->summary(scene.fibers.layout.sphereDiameter);
         if (c.wideRebuilds > 0) s << "; " << c.wideRebuilds << " lists rebuilt with a wider skin for a step that outran them";
         if (c.substeppedSteps > 0)

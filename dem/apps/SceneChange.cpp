@@ -33,7 +33,10 @@ std::map<std::string, std::string> entries(const std::string& text, const std::s
 
 bool isExtent(const std::string& e)
 {
-    return e == "time/endTime" || e == "time/writeInterval" || e == "time/maxSteps" || e.rfind("checkpoint/", 0) == 0;
+    // contacts/sortInterval sets the order of the spheres in memory, not the physics: a run continued with
+    // another one differs from the uninterrupted run by round-off only.
+    return e == "time/endTime" || e == "time/writeInterval" || e == "time/maxSteps" || e == "contacts/sortInterval" ||
+           e.rfind("checkpoint/", 0) == 0;
 }
 
 bool isStep(const std::string& e)

@@ -15,6 +15,26 @@
 
 namespace fnz::dem {
 
+// A candidate's key under new sphere indices (key < 0: a sphere is gone), and whether its two spheres changed
+// order: keys keep the smaller sphere index first.
+struct RemappedKey {
+    std::int64_t key = -1;
+    bool swapped = false;
+};
+
+// The key of sphere pair (i, j) under oldToNew (either new order), or of sphere i with wall w.
+inline RemappedKey remappedPairKey(const std::vector<int>& oldToNew, int i, int j)
+{
+    const int a = oldToNew[static_cast<std::size_t>(i)], b = oldToNew[static_cast<std::size_t>(j)];
+    if (a < 0 || b < 0) return {};
+    return {static_cast<std::int64_t>(PairList::key(std::min(a, b), std::max(a, b))), b < a};
+}
+inline RemappedKey remappedWallKey(const std::vector<int>& oldToNew, int i, int w)
+{
+    const int a = oldToNew[static_cast<std::size_t>(i)];
+    return a < 0 ? RemappedKey{} : RemappedKey{static_cast<std::int64_t>(PairList::key(a, w)), false};
+}
+
 template <class T> class CarriedHistory {
 public:
     // Keeps values[p] of every candidate p < count with active[p], under keyOf(p) (ascending in p), unless
@@ -31,16 +51,18 @@ public:
                 values_.push_back(values[p]);
             }
     }
-    // After a removal: keeps the active values under their new keys (newKeyOf(p) < 0: a sphere is gone).
-    template <class NewKeyOf>
+    // After a removal or a reordering: keeps the active values under their new keys (newKeyOf(p).key < 0: a
+    // sphere is gone); a pair whose spheres changed order (newKeyOf(p).swapped) keeps reversed(value), its
+    // load seen from the other sphere.
+    template <class NewKeyOf, class Reversed>
     void keepRemapped(std::size_t count, NewKeyOf newKeyOf, const std::vector<unsigned char>& active,
-                      const std::vector<T>& values)
+                      const std::vector<T>& values, Reversed reversed)
     {
         std::vector<std::pair<std::uint64_t, T>> entries;
         for (std::size_t p = 0; p < count && p < active.size(); ++p) {
             if (!active[p]) continue;
-            const std::int64_t k = newKeyOf(p);
-            if (k >= 0) entries.emplace_back(static_cast<std::uint64_t>(k), values[p]);
+            const RemappedKey k = newKeyOf(p);
+            if (k.key >= 0) entries.emplace_back(static_cast<std::uint64_t>(k.key), k.swapped ? reversed(values[p]) : values[p]);
         }
         std::sort(entries.begin(), entries.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
         keys_.clear();

@@ -113,31 +113,18 @@ void HardContactLaw::afterRebuild(const ContactCandidates& c)
 
 void HardContactLaw::remapHistories(const std::vector<int>& oldToNew, const ContactCandidates& c)
 {
+    // A pair's load acts on sphere j: seen from the other sphere (the pair's spheres swapped by a reordering)
+    // it is the opposite force and rolling torque.
     const PairList& pl = c.pairs();
+    const auto pairKey = [&](std::size_t p) { return remappedPairKey(oldToNew, pl.i[p], pl.j[p]); };
+    const auto opposite = [](const ContactLoadPair& l) { return ContactLoadPair{-l.force, -l.torque}; };
     if (lubrication_)
-        keptLub_.keepRemapped(
-            std::min(c.pairCount(), lubricated_.size()),
-            [&](std::size_t p) -> std::int64_t {
-                const int a = oldToNew[pl.i[p]], b = oldToNew[pl.j[p]];
-                return a < 0 || b < 0 ? -1 : static_cast<std::int64_t>(PairList::key(a, b));
-            },
-            lubricated_, lubLoad_);
-    keptPairs_.keepRemapped(
-        std::min(c.pairCount(), touching_.size()),
-        [&](std::size_t p) -> std::int64_t {
-            const int a = oldToNew[pl.i[p]], b = oldToNew[pl.j[p]];
-            // The pair's load is on sphere j; the key keeps (i, j) ascending, which removal preserves.
-            if (a < 0 || b < 0) return -1;
-            return static_cast<std::int64_t>(PairList::key(a, b));
-        },
-        touching_, pairLoad_);
+        keptLub_.keepRemapped(std::min(c.pairCount(), lubricated_.size()), pairKey, lubricated_, lubLoad_, opposite);
+    keptPairs_.keepRemapped(std::min(c.pairCount(), touching_.size()), pairKey, touching_, pairLoad_, opposite);
     keptWalls_.keepRemapped(
         std::min(c.wallSphere().size(), wallTouching_.size()),
-        [&](std::size_t w) -> std::int64_t {
-            const int a = oldToNew[c.wallSphere()[w]];
-            return a < 0 ? -1 : static_cast<std::int64_t>(PairList::key(a, c.wallIndex()[w]));
-        },
-        wallTouching_, wallPairLoad_);
+        [&](std::size_t w) { return remappedWallKey(oldToNew, c.wallSphere()[w], c.wallIndex()[w]); }, wallTouching_,
+        wallPairLoad_, [](const ContactLoadPair& l) { return l; });
 }
 
 void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInputs& in, FiberMobility* bodies)

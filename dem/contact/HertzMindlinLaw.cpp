@@ -147,22 +147,16 @@ void HertzMindlinLaw::afterRebuild(const ContactCandidates& c)
 
 void HertzMindlinLaw::remapHistories(const std::vector<int>& oldToNew, const ContactCandidates& c)
 {
+    // The tangential spring is j's displacement relative to i: the pair's spheres swapped by a reordering
+    // see the opposite one.
     const PairList& pl = c.pairs();
     keptPairs_.keepRemapped(
-        std::min(c.pairCount(), touching_.size()),
-        [&](std::size_t p) -> std::int64_t {
-            const int a = oldToNew[pl.i[p]], b = oldToNew[pl.j[p]];
-            if (a < 0 || b < 0) return -1;
-            return static_cast<std::int64_t>(PairList::key(std::min(a, b), std::max(a, b)));
-        },
-        touching_, shear_);
+        std::min(c.pairCount(), touching_.size()), [&](std::size_t p) { return remappedPairKey(oldToNew, pl.i[p], pl.j[p]); },
+        touching_, shear_, [](const Vector3d& s) -> Vector3d { return -s; });
     keptWalls_.keepRemapped(
         std::min(c.wallSphere().size(), wallTouching_.size()),
-        [&](std::size_t w) -> std::int64_t {
-            const int a = oldToNew[c.wallSphere()[w]];
-            return a < 0 ? -1 : static_cast<std::int64_t>(PairList::key(a, c.wallIndex()[w]));
-        },
-        wallTouching_, wallShear_);
+        [&](std::size_t w) { return remappedWallKey(oldToNew, c.wallSphere()[w], c.wallIndex()[w]); }, wallTouching_,
+        wallShear_, [](const Vector3d& s) { return s; });
 }
 
 namespace {

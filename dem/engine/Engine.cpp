@@ -212,6 +212,9 @@ void Engine::updateNeighbors(bool wrap)
     // Periodic images and neighbour lists. Whole fibers are moved back into the box only when the lists
     // are rebuilt, so the pair images stay valid in between; the law carries its histories over.
     if (candidates_) {
+        // Spatial order every sortInterval steps (a step count, so that a restarted run sorts where the
+        // uninterrupted one did); the lists are rebuilt for the new indices just below.
+        if (const long every = scene_.contacts.sortInterval; every > 0 && step_ % every == 0) sortFibers();
         listInsertedSpheres();
         if (candidates_->stale(store_.spheres.x)) {
             if (wrap) wrapPeriodic();
@@ -692,6 +695,28 @@ void Engine::removeFibers(const std::vector<int>& fibers)
     for (std::size_t n = 0; n < gone.size(); ++n)
         if (!gone[n]) work_->implicit[out++] = std::move(work_->implicit[n]);
     work_->implicit.resize(out);
+    renumberSpheres(map);
+}
+
+bool Engine::sortFibers()
+{
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<int> order = spatialOrder(store_.fibers.centroid);
+    bool moved = false;
+    for (std::size_t n = 0; n < order.size() && !moved; ++n) moved = order[n] != static_cast<int>(n);
+    if (!moved) return false;
+    const std::vector<int> map = reorderFibers(store_, order);
+    std::vector<std::unique_ptr<Workspace::Implicit>> implicit(order.size());
+    for (std::size_t n = 0; n < order.size(); ++n) implicit[n] = std::move(work_->implicit[static_cast<std::size_t>(order[n])]);
+    work_->implicit.swap(implicit);
+    renumberSpheres(map);
+    ++sortStats_.sorts;
+    sortStats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return true;
+}
+
+void Engine::renumberSpheres(const std::vector<int>& map)
+{
     const std::size_t ns = store_.spheres.size();
     sphereFields(*this, [&](const char*, auto& v, const auto& fill) { remapArray(v, map, ns, fill); });
     if (law_) law_->remap(map, *candidates_);

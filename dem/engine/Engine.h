@@ -116,6 +116,12 @@ public:
     // Neighbour-list builds of this process by what made the lists stale, indexed by StaleCause (not
     // checkpointed: a continued run counts from its restart).
     const std::array<long, staleCauseCount>& listBuildCauses() const { return listBuildCauses_; }
+    // Spatial sorts of this process that changed the order (sortFibers), and their wall time, s.
+    struct SortStats {
+        long sorts = 0;
+        double seconds = 0.0;
+    };
+    const SortStats& sortStats() const { return sortStats_; }
     void addBoundaryTime(double seconds) { phases_.boundary += seconds; }
     const SeedingResult& seeding() const { return seeding_; }
     const std::vector<PlaneWall>& walls() const { return walls_; }
@@ -153,6 +159,11 @@ public:
     // next step does it otherwise). After a batch of insertions, before a checkpoint.
     void listInsertedSpheres();
     void removeFibers(const std::vector<int>& fibers);
+    // Puts the fibers in Morton order of their centroids (ParticleStore spatialOrder), carrying every
+    // per-sphere and per-fiber state and the contact histories over; the lists are rebuilt by the next step.
+    // Returns false (nothing changed) when they were in that order. Scenes with contacts call it at the
+    // start of every contacts/sortInterval-th step.
+    bool sortFibers();
 
     // Checkpoints (dem/README.md, "Checkpoints and restart"): every array of the state that later steps
     // read (store, time, integrator history, flow hints, neighbour lists and contact histories, the
@@ -171,6 +182,8 @@ private:
     // wrap: move fibers that left a periodic box back at a rebuild (only between steps: within a step the
     // watchdog and the step's start positions see the unwrapped motion).
     void updateNeighbors(bool wrap = true);
+    // New sphere indices (old -> new, -1: removed) into every per-sphere array, the law and the candidates.
+    void renumberSpheres(const std::vector<int>& oldToNew);
     void rebuildCandidates(double skin = 0.0, StaleCause cause = StaleCause::unbuilt);
     // The flow's strain bounds over [t, t + dt] (ContactCandidates' staleness bounds).
     FlowStrain flowStrain(double t, double dt) const;
@@ -248,6 +261,7 @@ private:
     PhaseTimes phases_;
     std::array<long, staleCauseCount> listBuildCauses_{};
     double buildSeconds_ = 0.0; // wall time of rebuildCandidates in this process (s)
+    SortStats sortStats_;
 
     std::vector<double> Sp_, Cr_;                   // drag coefficients per sphere
     bool constantDrag_ = false;                     // Re = 0 (fluid rho 0), constant mu: Sp and Cr never change

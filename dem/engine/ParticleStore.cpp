@@ -1,6 +1,7 @@
 #include "ParticleStore.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace fnz::dem {
 
@@ -103,6 +104,89 @@ std::vector<int> removeFibers(ParticleStore& s, std::vector<int> fibers)
         bond += f.bondCount[n];
     }
     return sphereMap;
+}
+
+namespace {
+
+// v[k] <- old v[from[k]].
+template <class T> void gather(std::vector<T>& v, const std::vector<int>& from)
+{
+    std::vector<T> out;
+    out.reserve(v.capacity());
+    for (int k : from) out.push_back(std::move(v[static_cast<std::size_t>(k)]));
+    v.swap(out);
+}
+
+} // namespace
+
+std::vector<int> reorderFibers(ParticleStore& s, const std::vector<int>& order)
+{
+    SphereArrays& sp = s.spheres;
+    FiberArrays& f = s.fibers;
+    BondArrays& b = s.bonds;
+    // Old index of every sphere and bond in the new order, and the new index of every old sphere and fiber.
+    std::vector<int> sphereFrom, bondFrom, sphereMap(sp.size(), -1), fiberMap(f.size(), -1);
+    sphereFrom.reserve(sp.size());
+    bondFrom.reserve(b.size());
+    for (std::size_t n = 0; n < order.size(); ++n) {
+        const int old = order[n];
+        fiberMap[static_cast<std::size_t>(old)] = static_cast<int>(n);
+        for (int k = f.firstSphere[old]; k < f.firstSphere[old] + f.sphereCount[old]; ++k) {
+            sphereMap[static_cast<std::size_t>(k)] = static_cast<int>(sphereFrom.size());
+            sphereFrom.push_back(k);
+        }
+        for (int k = f.firstBond[old]; k < f.firstBond[old] + f.bondCount[old]; ++k) bondFrom.push_back(k);
+    }
+    SphereArrays::fields(sp, [&](const char*, auto& v) { gather(v, sphereFrom); });
+    for (int& n : sp.fiber) n = fiberMap[static_cast<std::size_t>(n)];
+    BondArrays::fields(b, [&](const char*, auto& v) { gather(v, bondFrom); });
+    for (int& i : b.i) i = sphereMap[static_cast<std::size_t>(i)];
+    for (int& j : b.j) j = sphereMap[static_cast<std::size_t>(j)];
+    FiberArrays::fields(f, [&](const char*, auto& v) { gather(v, order); });
+    int sphere = 0, bond = 0;
+    for (std::size_t n = 0; n < f.size(); ++n) {
+        f.firstSphere[n] = sphere;
+        f.firstBond[n] = bond;
+        sphere += f.sphereCount[n];
+        bond += f.bondCount[n];
+    }
+    return sphereMap;
+}
+
+std::vector<int> spatialOrder(const std::vector<Vector3d>& points)
+{
+    // Morton (Z-order) keys of the points on a cubic grid of 2^21 cells along the bounding box's longest side
+    // (cubic: an axis along which the points hardly differ must not get the resolution of the others), sorted;
+    // ties by index.
+    const std::size_t n = points.size();
+    std::vector<int> order(n);
+    for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<int>(k);
+    if (n < 2) return order;
+    Vector3d lo = points[0], hi = points[0];
+    for (const Vector3d& p : points) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    constexpr double cells = double(1 << 21);
+    const double scale = (cells - 1.0) / std::max((hi - lo).maxCoeff(), 1e-300);
+    // Spreads the low 21 bits of v to every third bit.
+    const auto spread = [](std::uint64_t v) {
+        v &= 0x1fffff;
+        v = (v | v << 32) & 0x1f00000000ffffULL;
+        v = (v | v << 16) & 0x1f0000ff0000ffULL;
+        v = (v | v << 8) & 0x100f00f00f00f00fULL;
+        v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+        v = (v | v << 2) & 0x1249249249249249ULL;
+        return v;
+    };
+    std::vector<std::uint64_t> key(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        const Vector3d c = scale * (points[k] - lo);
+        key[k] = spread(static_cast<std::uint64_t>(c.x())) | spread(static_cast<std::uint64_t>(c.y())) << 1 |
+                 spread(static_cast<std::uint64_t>(c.z())) << 2;
+    }
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return key[a] != key[b] ? key[a] < key[b] : a < b; });
+    return order;
 }
 
 } // namespace fnz::dem

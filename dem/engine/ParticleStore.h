@@ -1,6 +1,7 @@
 // Structure-of-arrays store of every sphere, fiber and bond of a scene, owned in one place: fibers are
 // index ranges into the sphere arrays and bonds are stored per fiber, contiguously. Fibers are appended
-// (seeding, inflow) and removed (outflow) whole, keeping persistent ids and the order of the others.
+// (seeding, inflow) and removed (outflow) whole, keeping persistent ids and the order of the others, and
+// reordered whole (spatial sorting).
 #pragma once
 
 #include "BeamBond.h"
@@ -128,6 +129,15 @@ int addFiber(ParticleStore& store, const FiberTemplate& t, const Eigen::Vector3d
 // Removes the fibers with the given indices (any order, duplicates ignored), compacting every array
 // and keeping the order of the others; returns the new index of every old sphere (-1: removed).
 std::vector<int> removeFibers(ParticleStore& store, std::vector<int> fibers);
+
+// Puts the fibers in the given order (order[new index] = old index, a permutation), each fiber's spheres and
+// bonds staying contiguous and in their order; returns the new index of every old sphere.
+std::vector<int> reorderFibers(ParticleStore& store, const std::vector<int>& order);
+
+// The indices of the points in Morton (Z-curve) order on a cubic grid over their bounding box: points close in space end up
+// mostly close in the order (for fiber centroids: the spheres that touch, and the mesh cells they sample,
+// close in memory).
+std::vector<int> spatialOrder(const std::vector<Eigen::Vector3d>& points);
 
 // Room for n elements, growing by 1/8 (plus a few) when full instead of the standard library's doubling: the
 // per-sphere arrays of a nozzle filling with inflow grow a few fibers at a time, and doubling left up to half

@@ -37,6 +37,7 @@ constexpr double defaultSkin = 0.2;             // of the sphere diameter (as th
 constexpr double defaultHardTolerance = 1e-3;   // hard contacts: allowed residual (penetration), of the sphere diameter
 constexpr double defaultLubricationCutoff = 0.25; // of the sphere diameter: h_c = a/2
 constexpr double defaultLubricationMinGap = 0.005; // of the sphere diameter: 1 % of a, a surface roughness
+constexpr int defaultSortInterval = 50;       // steps between spatial sorts of the fibers (dem/bench/sortComparison.md)
 constexpr double defaultHardSkin = 0.4;         // hard contacts: at 0.01 strain per step the lists last ~5 steps
                                                 // (0.2: a rebuild every 1.5 steps; 0.3-0.5 cost the same, measured)
 constexpr int defaultHardIterations = 1000;     // hard contacts: Gauss-Seidel sweeps per step at most
@@ -315,6 +316,7 @@ ContactSettings parseContacts(const Dictionary* d)
     c.fiber = {defaultContactModulus, defaultContactPoisson, defaultRestitution, defaultFriction, 0.0};
     c.maxOverlap = defaultMaxOverlap;
     c.skin = defaultSkin;
+    c.sortInterval = defaultSortInterval;
     c.tolerance = defaultHardTolerance;
     c.maxIterations = defaultHardIterations;
     if (d) {
@@ -323,7 +325,7 @@ ContactSettings parseContacts(const Dictionary* d)
             c.model = model == "hard" ? ContactModel::hard : ContactModel::hertzMindlin;
         }
         d->requireOnly({"model", "youngsModulus", "poissonRatio", "restitution", "friction", "rollingFriction",
-                        "maxOverlap", "skin", "wall", "tolerance", "maxIterations", "frictionCone"});
+                        "maxOverlap", "skin", "sortInterval", "wall", "tolerance", "maxIterations", "frictionCone"});
         // Entries of the other law are refused rather than ignored (a modulus that does nothing misleads).
         const bool hard = c.model == ContactModel::hard;
         static const std::vector<std::string> softOnly{"youngsModulus", "poissonRatio", "restitution"};
@@ -338,6 +340,13 @@ ContactSettings parseContacts(const Dictionary* d)
             c.maxOverlap = d->getInRange("maxOverlap", 1e-6, 0.5, "(fraction of the sphere diameter)");
         if (c.model == ContactModel::hard) c.skin = defaultHardSkin;
         if (d->found("skin")) c.skin = d->getInRange("skin", 0.01, 2.0, "(fraction of the sphere diameter)");
+        if (d->found("sortInterval")) {
+            const double n = d->get<double>("sortInterval");
+            if (!(n >= 0.0 && n <= 1e9 && n == std::floor(n)))
+                d->fail("sortInterval", "value " + formatNumber(n) +
+                                            " is not a whole number of steps from 0 to 1e9 (steps between spatial sorts; 0: never)");
+            c.sortInterval = static_cast<int>(n);
+        }
         if (d->found("tolerance")) {
             c.tolerance = d->get<double>("tolerance");
             if (!(c.tolerance > 0.0 && c.tolerance < 0.5))
@@ -626,7 +635,8 @@ std::string effectiveSceneText(const SceneParams& s)
         };
         w.beginDict("contacts").entry("model", toString(s.contacts.model));
         material(s.contacts.fiber);
-        w.entry("maxOverlap", s.contacts.maxOverlap).entry("skin", s.contacts.skin);
+        w.entry("maxOverlap", s.contacts.maxOverlap).entry("skin", s.contacts.skin)
+            .entry("sortInterval", double(s.contacts.sortInterval));
         if (hard) {
             w.entry("tolerance", s.contacts.tolerance).entry("maxIterations", double(s.contacts.maxIterations));
             w.entry("frictionCone", s.contacts.cone == FrictionCone::exact ? "exact" : "convex");

@@ -78,6 +78,8 @@ struct ContactSettings {
     ContactMaterial wall;    // sphere-wall contacts (defaults to the fiber material)
     double maxOverlap = 0.0; // largest admissible overlap, fraction of the sphere diameter (beyond: the run stops)
     double skin = 0.0;       // Verlet skin, fraction of the sphere diameter
+    // Steps between spatial sorts of the fibers (Morton order of the centroids, for memory locality; 0: never).
+    int sortInterval = 0;
     // hard: the largest admissible residual of the constraint solve (penetration, slip or drift over a
     // step), fraction of the sphere diameter; its sweep limit; the friction cone (exact Coulomb, or the
     // convexified cone of Anitescu-type solvers, for comparison).

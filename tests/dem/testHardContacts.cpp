@@ -111,6 +111,51 @@ TEST_CASE("hard contacts: a fiber pushed into a wall comes to rest on it with th
     CHECK(e.contactStats().wallContacts == 5);
 }
 
+TEST_CASE("hard contacts: a spatial sort of a pressed stack carries the warm start over, reversed with its pairs",
+          "[dem][hard][sort]")
+{
+    // Four chains along x stacked sphere on sphere on the bottom wall and pressed into it, listed top first:
+    // the sort (Morton order, bottom first) reverses every pair. Resting, the warm-started solves need few
+    // sweeps; a warm start lost or carried with the wrong sign would need about as many as a cold start.
+    std::ostringstream s;
+    s.precision(17);
+    s << "flow { type simpleShear; shearRate 1; }\nfluid { mu " << viscosity << "; rho 0; }\n"
+      << "fibers { model rigid; layout chain; rings 5; ringSpacing 4e-6; sphereDiameter 4e-6; placement {\n";
+    for (int k = 3; k >= 0; --k)
+        s << "  f" << k << " { centre (0 0 " << zWall + a + k * d * 1.0001 << "); direction (1 0 0); }\n";
+    s << "} }\ndomain { min (-1e-4 -1e-4 -5e-5); max (1e-4 1e-4 5e-5); }\n"
+      << "contacts { model hard; friction 0.4; sortInterval 0; }\ntime { endTime 0.4; writeInterval 0.4; deltaT auto; }\n"
+      << "physics { contacts on; walls on; }\n";
+    dem::Engine reference(sceneFromText(s.str())), sorted(sceneFromText(s.str()));
+    const auto solves = [](const dem::Engine& e) { return dynamic_cast<const dem::HardContactLaw&>(*e.contactLaw()).stats(); };
+    std::vector<long> sweeps[2];
+    long coldStart = 0;
+    for (int n = 0; n < 30; ++n) {
+        if (n == 20) {
+            REQUIRE(sorted.sortFibers());
+            CHECK(sorted.store().fibers.id == std::vector<long>{3, 2, 1, 0});
+        }
+        int which = 0;
+        for (dem::Engine* e : {&reference, &sorted}) {
+            for (auto& f : e->externalForce()) f = Vector3d(0, 0, -1e-4);
+            const long before = solves(*e).iterations;
+            e->step();
+            if (n == 0) coldStart = solves(*e).iterations - before;
+            if (n >= 20) sweeps[which].push_back(solves(*e).iterations - before);
+            ++which;
+        }
+    }
+    INFO("sweeps of the first (cold) solve " << coldStart);
+    REQUIRE(coldStart >= 5); // the warm start matters here
+    CHECK(reference.contactStats().touchingPairs == 15);
+    CHECK(sorted.contactStats().touchingPairs == 15);
+    for (std::size_t n = 0; n < sweeps[0].size(); ++n) {
+        INFO("step " << n + 21 << " after the sort: " << sweeps[1][n] << " sweeps, without it " << sweeps[0][n]);
+        CHECK(sweeps[1][n] <= sweeps[0][n] + 1);
+        CHECK(2 * sweeps[1][n] < coldStart);
+    }
+}
+
 TEST_CASE("hard contacts: a fiber pulled along a wall rolls below the Coulomb threshold and slides above it",
           "[dem][hard][walls]")
 {
@@ -564,7 +609,7 @@ TEST_CASE("hard contacts: a step redone in parts moves the fibers by their motio
     // the periodic faces are moved back into the box only between steps, so no sphere jumps by a box length
     // within one (which the watchdog would stop as runaway motion, and which shifted the restored positions
     // against their lists before).
-    dem::Engine e(sceneFromText(denseCell("friction 0.3; maxIterations 30;")));
+    dem::Engine e(sceneFromText(denseCell("friction 0.3; maxIterations 30; sortInterval 0;"))); // sphere by sphere
     double worst = 0.0;
     for (int n = 0; n < 300; ++n) {
         const std::vector<Vector3d> before = e.store().spheres.x;

@@ -182,7 +182,12 @@ time { endTime 0.04; writeInterval 0.004; deltaT auto; scheme midpoint; maxStrai
     long sum = 0;
     for (int k = 1; k <= 4; ++k) sum += std::stol(causes[k]);
     CHECK(sum == std::stol(builds[1]));
-    CHECK(std::stol(causes[4]) == 1); // the first build
+    // No lists: one build after every spatial sort that changed the order; the first (of the random seeding,
+    // at step 0) is also the first build.
+    std::smatch sorts;
+    REQUIRE(std::regex_search(r.output, sorts, std::regex(R"(spatial sorts of this process \(every 50 steps, contacts/sortInterval\): (\d+) changed)")));
+    CHECK(std::stol(sorts[1]) >= 2);
+    CHECK(std::stol(causes[4]) == std::stol(sorts[1]));
 }
 
 TEST_CASE("a sphere leaving the mesh through the wall stops the run past the lost tolerance", "[dem][foam][lost]")

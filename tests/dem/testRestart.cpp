@@ -34,14 +34,14 @@ namespace {
 
 // A sheared suspension between walls, periodic in x and y (the shear cell of foam-cases/shearCell, small).
 std::string cell(const std::string& fibers, const std::string& time, double endTime, double fraction = 0.15,
-                 double shearRate = 10.0)
+                 double shearRate = 10.0, const std::string& contacts = "")
 {
     std::ostringstream s;
     s.precision(17);
     s << "flow { type simpleShear; shearRate " << shearRate << "; }\nfluid { mu 1000; rho 0; }\n"
       << "fibers { " << fibers << " volumeFraction " << fraction << "; seed 7; }\n"
       << "domain { min (0 0 -4e-05); max (1e-04 1e-04 4e-05); }\n"
-      << "contacts { youngsModulus 1e9; maxOverlap 0.3; friction 0.5; }\n"
+      << "contacts { youngsModulus 1e9; maxOverlap 0.3; friction 0.5; " << contacts << " }\n"
       << "time { endTime " << endTime << "; writeInterval " << endTime / 4 << "; deltaT auto; " << time << " }\n"
       << "physics { contacts on; walls on; periodic on; }\n";
     return s.str();
@@ -75,7 +75,8 @@ void requireSameState(const dem::Engine& a, const dem::Engine& b)
 
 // Runs the scene uninterrupted, and again saved after `stop` steps into a file and continued in a new
 // engine; both must agree exactly at the end. The run must really exercise what the checkpoint carries.
-void requireBitForBitRestart(const std::string& text, double stopFraction, int threadsAfter = 1)
+// Returns the resumed engine's spatial sorts that changed the order.
+long requireBitForBitRestart(const std::string& text, double stopFraction, int threadsAfter = 1)
 {
     TempDir dir("dem-restart");
     const dem::SceneParams scene = sceneFromText(text);
@@ -102,6 +103,7 @@ void requireBitForBitRestart(const std::string& text, double stopFraction, int t
     for (long n = stop; n < total; ++n) resumed.step();
     dem::setThreadCount(1);
     requireSameState(whole, resumed);
+    return resumed.sortStats().sorts;
 }
 
 // The inflow test's scene (testNozzleCase), shorter: fibers are inserted (random numbers of the inflow),
@@ -180,6 +182,10 @@ TEST_CASE("elastic and inertial suspensions continue bit for bit from a checkpoi
     SECTION("saved at one thread, continued at two")
     {
         requireBitForBitRestart(cell("model rigid; aspectRatio 5.67;", "", 0.02), 0.37, 2);
+    }
+    SECTION("spatial sorts every 3 steps, before and after the checkpoint")
+    {
+        CHECK(requireBitForBitRestart(cell("model rigid; aspectRatio 5.67;", "", 0.02, 0.15, 10.0, "sortInterval 3;"), 0.37) > 0);
     }
 }
 

@@ -2,7 +2,8 @@
 // seeding (count, no overlap, reproducibility, isotropy, the packing error), whole fibers across periodic
 // boundaries, contacts through them, fibers inserted and removed mid-run without disturbing the others
 // (contact histories follow their spheres), the same results for any thread count, and the approach to
-// the hard-contact limit as the contact modulus grows.
+// the hard-contact limit as the contact modulus grows; spatial sorting (Morton order, the fibers' state and
+// contact histories carried over).
 #include "DemTestSupport.h"
 #include "Engine.h"
 #include "Flow.h"
@@ -14,6 +15,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -175,6 +178,7 @@ TEST_CASE("fibers crossing a periodic boundary stay whole and touch through it",
           << "  placement { a { centre (" << xa << " 3e-5 " << za << "); direction (0 1 0); } b { centre (" << xb
           << " 3e-5 0); direction (0 1 0); } } }\n"
           << "domain { min (0 0 -3e-5); max (6e-5 6e-5 3e-5); }\n"
+          << "contacts { sortInterval 0; }\n" // the comparison is sphere by sphere, in placement order
           << "time { endTime 1; writeInterval 1; deltaT auto; }\nphysics { contacts on; periodic on; }\n";
         return s.str();
     };
@@ -212,7 +216,7 @@ TEST_CASE("fibers inserted and removed mid-run leave the others and their contac
           << "fibers { model rigid; layout chain; rings 5; ringSpacing 4e-6; sphereDiameter 4e-6; placement {\n"
           << (withC ? "  c { centre (0 0 1e-4); direction (1 0 0); }\n" : "")
           << "  a { centre (0 0 2.001e-6); direction (1 0 0); }\n  b { centre (0 0 -2.001e-6); direction (0 1 0); } } }\n"
-          << "contacts { friction 0.5; }\n"
+          << "contacts { friction 0.5; sortInterval 0; }\n" // compared sphere by sphere, in placement order
           << "time { endTime 0.05; writeInterval 0.05; deltaT auto; }\nphysics { contacts on; }\n";
         return s.str();
     };
@@ -251,6 +255,143 @@ TEST_CASE("fibers inserted and removed mid-run leave the others and their contac
     for (int k = 0; k < 10; ++k) {
         CHECK(removed.store().spheres.x[k] == reference.store().spheres.x[k]);
         CHECK(inserted.store().spheres.x[k] == reference.store().spheres.x[k]);
+    }
+}
+
+TEST_CASE("the spatial order is the Morton order of the points' bounding box", "[dem][store][sort]")
+{
+    // Points on a 4 x 4 x 4 lattice of cubes (shuffled): Morton order visits x fastest within each 2 x 2 x 2
+    // block, the blocks in the same order. The expected keys interleave the lattice bits by a loop,
+    // independently of the bit tricks of spatialOrder.
+    std::vector<Vector3d> points;
+    std::vector<std::array<int, 3>> cell;
+    for (int z = 0; z < 4; ++z)
+        for (int y = 0; y < 4; ++y)
+            for (int x = 0; x < 4; ++x) cell.push_back({x, y, z});
+    std::mt19937 rng(3);
+    std::shuffle(cell.begin(), cell.end(), rng);
+    for (const auto& c : cell) points.emplace_back(1e-5 * c[0], 1e-5 * c[1] - 1e-4, 1e-5 * c[2] + 2e-5);
+    auto key = [](const std::array<int, 3>& c) {
+        long k = 0;
+        for (int bit = 0; bit < 2; ++bit)
+            for (int a = 0; a < 3; ++a) k |= long((c[a] >> bit) & 1) << (3 * bit + a);
+        return k;
+    };
+    const std::vector<int> order = fnz::dem::spatialOrder(points);
+    REQUIRE(order.size() == 64);
+    for (std::size_t n = 0; n < order.size(); ++n) CHECK(key(cell[order[n]]) == long(n));
+    // The grid is cubic: points spread along z alone are in z order, whatever tiny differences in x and y.
+    const std::vector<Vector3d> column{Vector3d(1e-12, 0, 3e-5), Vector3d(0, 0, 1e-5), Vector3d(2e-12, 1e-12, 0), Vector3d(0, 0, 2e-5)};
+    CHECK(fnz::dem::spatialOrder(column) == std::vector<int>{2, 1, 3, 0});
+    CHECK(fnz::dem::spatialOrder({}).empty());
+    CHECK(fnz::dem::spatialOrder({Vector3d(1, 2, 3), Vector3d(1, 2, 3)}) == std::vector<int>{0, 1}); // ties: by index
+}
+
+TEST_CASE("a spatial sort keeps every fiber's spheres, bonds and state with it", "[dem][store][sort]")
+{
+    // Elastic hexagon fibers (bonds) seeded at random: after the sort the fibers are in Morton order of their
+    // centroids, and each (by id) has the same spheres, the same bonded pairs and its own state.
+    fnz::dem::Engine e(sceneFromText("flow { type simpleShear; shearRate 10; }\nfluid { mu 1000; rho 0; }\n"
+                                     "fibers { model elastic; aspectRatio 5.67; volumeFraction 0.05; seed 3; }\n"
+                                     "domain { min (0 0 -3e-5); max (1e-4 1e-4 3e-5); }\n"
+                                     "contacts { youngsModulus 1e9; maxOverlap 0.2; sortInterval 0; }\n"
+                                     "time { endTime 1e-3; writeInterval 1e-3; deltaT auto; }\n"
+                                     "physics { contacts on; walls on; periodic on; }\n"));
+    e.step();
+    const fnz::dem::ParticleStore before = e.store();
+    REQUIRE(before.fibers.size() > 20);
+    REQUIRE(before.bonds.size() > 0);
+    REQUIRE(e.sortFibers());
+    CHECK_FALSE(e.sortFibers()); // already in order
+    const fnz::dem::ParticleStore& after = e.store();
+    REQUIRE(after.fibers.size() == before.fibers.size());
+    REQUIRE(after.spheres.size() == before.spheres.size());
+    REQUIRE(after.bonds.size() == before.bonds.size());
+    CHECK(fnz::dem::spatialOrder(after.fibers.centroid) == [&] {
+        std::vector<int> identity(after.fibers.size());
+        std::iota(identity.begin(), identity.end(), 0);
+        return identity;
+    }());
+    std::map<long, int> was;
+    for (std::size_t n = 0; n < before.fibers.size(); ++n) was[before.fibers.id[n]] = int(n);
+    bool moved = false, same = true;
+    int next = 0, nextBond = 0;
+    for (std::size_t n = 0; n < after.fibers.size(); ++n) {
+        const int m = was.at(after.fibers.id[n]);
+        moved = moved || m != int(n);
+        same = same && after.fibers.firstSphere[n] == next && after.fibers.firstBond[n] == nextBond &&
+               after.fibers.sphereCount[n] == before.fibers.sphereCount[m] && after.fibers.bondCount[n] == before.fibers.bondCount[m] &&
+               after.fibers.centroid[n] == before.fibers.centroid[m] && after.fibers.p[n] == before.fibers.p[m];
+        for (int k = 0; k < after.fibers.sphereCount[n]; ++k) {
+            const int a = after.fibers.firstSphere[n] + k, b = before.fibers.firstSphere[m] + k;
+            same = same && after.spheres.x[a] == before.spheres.x[b] && after.spheres.v[a] == before.spheres.v[b] &&
+                   after.spheres.bodyOffset[a] == before.spheres.bodyOffset[b] && after.spheres.fiber[a] == int(n);
+        }
+        for (int k = 0; k < after.fibers.bondCount[n]; ++k) {
+            // The same bonded pair of positions, the bond inside its fiber's range.
+            const int a = after.fibers.firstBond[n] + k, b = before.fibers.firstBond[m] + k;
+            same = same && after.spheres.x[after.bonds.i[a]] == before.spheres.x[before.bonds.i[b]] &&
+                   after.spheres.x[after.bonds.j[a]] == before.spheres.x[before.bonds.j[b]] &&
+                   after.spheres.fiber[after.bonds.i[a]] == int(n) && after.spheres.fiber[after.bonds.j[a]] == int(n);
+        }
+        next += after.fibers.sphereCount[n];
+        nextBond += after.fibers.bondCount[n];
+    }
+    CHECK(moved);
+    CHECK(same);
+    // And it steps on from there (lists rebuilt for the new indices).
+    e.step();
+    CHECK(e.contactStats().touchingPairs >= 0);
+}
+
+TEST_CASE("a spatial sort mid-run leaves the fibers' motion and their contact histories unchanged", "[dem][store][sort]")
+{
+    // A and B are pressed across each other while the shear slides them; the sort puts B (lower) first, so
+    // the pair's spheres swap order: the tangential spring (Hertz-Mindlin) or the warm-start load (hard) must
+    // be carried over reversed. The run must match one without the sort (the hard law's warm start, which
+    // changes the solver's work only: testHardContacts, "a spatial sort of a pressed stack").
+    auto scene = [](const std::string& contacts) {
+        std::ostringstream s;
+        s << "flow { type simpleShear; shearRate 10; }\nfluid { mu 1000; rho 0; }\n"
+          << "fibers { model rigid; layout chain; rings 5; ringSpacing 4e-6; sphereDiameter 4e-6; placement {\n"
+          << "  a { centre (0 0 2.001e-6); direction (1 0 0); }\n  b { centre (0 0 -2.001e-6); direction (0 1 0); } } }\n"
+          << "contacts { " << contacts << " }\n"
+          << "time { endTime 0.05; writeInterval 0.05; deltaT auto; }\nphysics { contacts on; }\n";
+        return s.str();
+    };
+    auto press = [](fnz::dem::Engine& e) {
+        const auto& f = e.store().fibers;
+        for (std::size_t n = 0; n < f.size(); ++n)
+            for (int k = 0; k < 5; ++k)
+                e.externalForce()[f.firstSphere[n] + k] = Vector3d(0, 0, f.id[n] == 0 ? -2e-7 : 2e-7);
+    };
+    for (const std::string contacts : {"friction 0.5; sortInterval 0;", "model hard; friction 0.5; sortInterval 0;"}) {
+        INFO(contacts);
+        fnz::dem::Engine reference(sceneFromText(scene(contacts)));
+        fnz::dem::Engine sorted(sceneFromText(scene(contacts)));
+        press(reference);
+        press(sorted);
+        const long steps = reference.plan().steps, half = steps / 2;
+        long touching = 0;
+        for (long n = 0; n < steps; ++n) {
+            if (n == half) {
+                touching = reference.contactStats().touchingPairs;
+                REQUIRE(sorted.sortFibers());
+                CHECK(sorted.store().fibers.id == std::vector<long>{1, 0});
+                press(sorted);
+            }
+            reference.step();
+            sorted.step();
+        }
+        REQUIRE(touching > 0); // the history mattered at the moment of the sort
+        // Fiber a (id 0) is second after the sort.
+        double worst = 0.0, travel = 0.0;
+        for (int k = 0; k < 10; ++k) {
+            const int r = k, s = (k + 5) % 10;
+            worst = std::max(worst, (sorted.store().spheres.x[s] - reference.store().spheres.x[r]).norm());
+            travel = std::max(travel, reference.store().spheres.x[r].norm());
+        }
+        CHECK(worst <= 1e-12 * travel);
     }
 }
 
