@@ -212,9 +212,13 @@ void Engine::updateNeighbors(bool wrap)
     // Periodic images and neighbour lists. Whole fibers are moved back into the box only when the lists
     // are rebuilt, so the pair images stay valid in between; the law carries its histories over.
     if (candidates_) {
-        // Spatial order every sortInterval steps (a step count, so that a restarted run sorts where the
-        // uninterrupted one did); the lists are rebuilt for the new indices just below.
-        if (const long every = scene_.contacts.sortInterval; every > 0 && step_ % every == 0) sortFibers();
+        // Spatial order at the first step and every sortInterval steps after (the last sort's step is
+        // checkpointed: a restarted run sorts where the uninterrupted one did); the lists are rebuilt for
+        // the new indices just below.
+        if (const long every = scene_.contacts.sortInterval; every > 0 && (lastSortStep_ < 0 || step_ - lastSortStep_ >= every)) {
+            sortFibers();
+            lastSortStep_ = step_;
+        }
         listInsertedSpheres();
         if (candidates_->stale(store_.spheres.x)) {
             if (wrap) wrapPeriodic();

@@ -162,7 +162,7 @@ public:
     // Puts the fibers in Morton order of their centroids (ParticleStore spatialOrder), carrying every
     // per-sphere and per-fiber state and the contact histories over; the lists are rebuilt by the next step.
     // Returns false (nothing changed) when they were in that order. Scenes with contacts call it at the
-    // start of every contacts/sortInterval-th step.
+    // start of their first step and then every contacts/sortInterval steps (counted across restarts).
     bool sortFibers();
 
     // Checkpoints (dem/README.md, "Checkpoints and restart"): every array of the state that later steps
@@ -262,6 +262,7 @@ private:
     std::array<long, staleCauseCount> listBuildCauses_{};
     double buildSeconds_ = 0.0; // wall time of rebuildCandidates in this process (s)
     SortStats sortStats_;
+    long lastSortStep_ = -1; // the step whose start last sorted the fibers (-1: never); checkpointed
 
     std::vector<double> Sp_, Cr_;                   // drag coefficients per sphere
     bool constantDrag_ = false;                     // Re = 0 (fluid rho 0), constant mu: Sp and Cr never change

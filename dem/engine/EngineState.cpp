@@ -111,6 +111,7 @@ void Engine::saveState(StateWriter& out) const
 {
     stateFields(*this, StateSaver(out, "engine/"));
     out.putValue("engine/deltaT", plan_.deltaT);
+    out.putValue("engine/lastSortStep", lastSortStep_);
     std::vector<Eigen::Vector3d> wallVelocity;
     for (const PlaneWall& w : walls_) wallVelocity.push_back(w.velocity);
     out.put("engine/wallVelocity", wallVelocity);
@@ -152,6 +153,12 @@ void Engine::loadState(const StateReader& in)
         in.fail("the checkpoint and the scene disagree on physics/contacts and physics/walls");
     const std::vector<long> wallFaces = wallTally_.face;
     stateFields(*this, StateLoader(in, "engine/"));
+    // Checkpoints from before spatial sorting: never sorted (the first step continued sorts).
+    lastSortStep_ = -1;
+    if (in.has("engine/lastSortStep")) in.getValue("engine/lastSortStep", lastSortStep_);
+    if (lastSortStep_ < -1 || lastSortStep_ > step_)
+        in.fail("entry 'engine/lastSortStep' " + std::to_string(lastSortStep_) + " is not a step up to the checkpoint's " +
+                std::to_string(step_));
     const WallLoadTally& tally = wallTally_;
     if (tally.face != wallFaces) in.fail("the checkpoint's wall load tally is for other wall faces than this scene's mesh wall");
     sameLengthOrFail(in, {tally.impulse.size(), tally.normalImpulse.size(), tally.tangentialImpulse.size(), tally.wear.size(), tally.contactTime.size()},

@@ -54,6 +54,7 @@ FoamFlow loadFoamFlow(const Dictionary& d)
     if (d.found("case")) {
         const std::filesystem::path given(d.get<std::string>("case"));
         settings.caseDir = given.is_absolute() ? given : settings.caseDir / given;
+        settings.caseEntry = given.string();
     }
     settings.time = d.getOrDefault<std::string>("time", "latestTime");
     if (d.found("scheme")) settings.scheme = mesh::schemeFromName(d.get<std::string>("scheme"), d.where("scheme"));
@@ -573,7 +574,7 @@ std::string effectiveSceneText(const SceneParams& s)
     if (const auto* sh = std::get_if<SimpleShear>(&s.flow.field)) {
         w.entry("type", "simpleShear").entry("shearRate", sh->shearRate);
     } else if (const FoamField* foam = s.flow.foam()) {
-        w.entry("type", "foam").entry("case", "\"" + foam->settings().caseDir.string() + "\"");
+        w.entry("type", "foam").entry("case", "\"" + foam->settings().caseEntry + "\"");
         w.entry("time", foam->timeName()).entry("scheme", mesh::schemeName(foam->settings().scheme));
     } else {
         w.entry("type", "uniaxialExtension").entry("extensionRate", std::get<UniaxialExtension>(s.flow.field).extensionRate);

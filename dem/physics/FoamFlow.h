@@ -26,6 +26,10 @@ namespace fnz::dem {
 // Where a foam flow comes from (scene entries flow/case, flow/time, flow/scheme).
 struct FoamFlowSettings {
     std::filesystem::path caseDir; // the case holding constant/polyMesh and <time>/U
+    // The flow/case entry as written (relative to the DEM case, or absolute; "." when absent: the DEM case
+    // itself): what the effective scene records, so that a case run as `-case .` and continued as `-case
+    // /its/path` (or moved) is the same scene.
+    std::string caseEntry = ".";
     std::string time = "latestTime";
     mesh::Scheme scheme = mesh::defaultScheme;
 };

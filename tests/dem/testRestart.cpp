@@ -386,6 +386,13 @@ TEST_CASE("checkpoints with values a step cannot use are refused naming the sphe
     refused("engine/fiber/centroid", 2, nan, "fiber 0 has a non-finite centroid");
     refused("engine/sphere/radius", 2, 1.5 * radius, "sphere 2 has radius");
     refused("engine/sphere/mass", 0, 0.0, "the scene's fibers are made of spheres of");
+    // The last spatial sort's step after the checkpoint's own step 3, or before "never" (-1).
+    for (const long step : {4L, -2L}) {
+        dem::Engine sorted(scene);
+        CHECK_THROWS_WITH(sorted.loadState(dem::StateReader(ck, patchedCheckpoint(ck, "engine/lastSortStep", 0, step))),
+                          Contains(ck.string()) && Contains("entry 'engine/lastSortStep' " + std::to_string(step) +
+                                                            " is not a step up to the checkpoint's 3"));
+    }
     // A fiber's first sphere near INT_MAX: its range's end is not summed in int (signed overflow).
     dem::Engine resumed(scene);
     CHECK_THROWS_WITH(resumed.loadState(dem::StateReader(ck, patchedCheckpoint(ck, "engine/fiber/firstSphere", 0,
@@ -465,10 +472,13 @@ TEST_CASE("a finished nozzle run extended to twice its endTime equals one run to
 
     writeScene(cut, scene("0.031"));
     std::ostringstream extendLog;
-    const dem::RunSummary extended = dem::runCase(cut, extendLog, dem::RunOptions{});
+    // The case spelled another way (as `-case .` and `-case /its/path` are): the same scene, whose flow is
+    // the case's own.
+    const fs::path spelled = cut / ".";
+    const dem::RunSummary extended = dem::runCase(spelled, extendLog, dem::RunOptions{});
     INFO(extendLog.str());
-    CHECK_THAT(extendLog.str(), Contains("changed since " + dem::checkpointFile(cut).string() + ": time/endTime 0.031 (was 0.0155)") &&
-                                    Contains("continuing from " + dem::checkpointFile(cut).string() + " after step " +
+    CHECK_THAT(extendLog.str(), Contains("changed since " + dem::checkpointFile(spelled).string() + ": time/endTime 0.031 (was 0.0155)") &&
+                                    Contains("continuing from " + dem::checkpointFile(spelled).string() + " after step " +
                                              std::to_string(half.steps)));
     CHECK(extended.firstStep == half.steps);
     CHECK(extended.steps == longRun.steps);
