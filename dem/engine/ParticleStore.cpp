@@ -59,6 +59,23 @@ int addFiber(ParticleStore& s, const FiberTemplate& t, const Vector3d& centre, c
 
 namespace {
 
+// After the arrays were moved (removal, reordering): the owners and bond ends under the new indices (every
+// entry left is kept), and each fiber's sphere and bond ranges, contiguous in the new order.
+void renumber(ParticleStore& s, const std::vector<int>& fiberMap, const std::vector<int>& sphereMap)
+{
+    for (int& n : s.spheres.fiber) n = fiberMap[static_cast<std::size_t>(n)];
+    for (int& i : s.bonds.i) i = sphereMap[static_cast<std::size_t>(i)];
+    for (int& j : s.bonds.j) j = sphereMap[static_cast<std::size_t>(j)];
+    FiberArrays& f = s.fibers;
+    int sphere = 0, bond = 0;
+    for (std::size_t n = 0; n < f.size(); ++n) {
+        f.firstSphere[n] = sphere;
+        f.firstBond[n] = bond;
+        sphere += f.sphereCount[n];
+        bond += f.bondCount[n];
+    }
+}
+
 // Keeps the entries whose flag is set, in order.
 template <class T> void compact(std::vector<T>& v, const std::vector<unsigned char>& keep)
 {
@@ -89,20 +106,10 @@ std::vector<int> removeFibers(ParticleStore& s, std::vector<int> fibers)
     for (std::size_t n = 0; n < f.size(); ++n)
         if (keepFiber[n]) fiberMap[n] = next++;
 
-    for (int& n : sp.fiber) n = fiberMap[n] < 0 ? -1 : fiberMap[n];
     SphereArrays::fields(sp, [&](const char*, auto& v) { compact(v, keepSphere); });
-    for (int& i : b.i) i = sphereMap[i] < 0 ? -1 : sphereMap[i];
-    for (int& j : b.j) j = sphereMap[j] < 0 ? -1 : sphereMap[j];
     BondArrays::fields(b, [&](const char*, auto& v) { compact(v, keepBond); });
     FiberArrays::fields(f, [&](const char*, auto& v) { compact(v, keepFiber); });
-    // Ranges of the kept fibers, in their (unchanged) order.
-    int sphere = 0, bond = 0;
-    for (std::size_t n = 0; n < f.size(); ++n) {
-        f.firstSphere[n] = sphere;
-        f.firstBond[n] = bond;
-        sphere += f.sphereCount[n];
-        bond += f.bondCount[n];
-    }
+    renumber(s, fiberMap, sphereMap);
     return sphereMap;
 }
 
@@ -138,18 +145,9 @@ std::vector<int> reorderFibers(ParticleStore& s, const std::vector<int>& order)
         for (int k = f.firstBond[old]; k < f.firstBond[old] + f.bondCount[old]; ++k) bondFrom.push_back(k);
     }
     SphereArrays::fields(sp, [&](const char*, auto& v) { gather(v, sphereFrom); });
-    for (int& n : sp.fiber) n = fiberMap[static_cast<std::size_t>(n)];
     BondArrays::fields(b, [&](const char*, auto& v) { gather(v, bondFrom); });
-    for (int& i : b.i) i = sphereMap[static_cast<std::size_t>(i)];
-    for (int& j : b.j) j = sphereMap[static_cast<std::size_t>(j)];
     FiberArrays::fields(f, [&](const char*, auto& v) { gather(v, order); });
-    int sphere = 0, bond = 0;
-    for (std::size_t n = 0; n < f.size(); ++n) {
-        f.firstSphere[n] = sphere;
-        f.firstBond[n] = bond;
-        sphere += f.sphereCount[n];
-        bond += f.bondCount[n];
-    }
+    renumber(s, fiberMap, sphereMap);
     return sphereMap;
 }
 
