@@ -22,6 +22,7 @@ import os
 import re
 import shutil
 import statistics
+import struct
 import subprocess
 import sys
 
@@ -54,13 +55,38 @@ def parse(text, timelog):
     row["solverSeconds"] = float(m.group(2)) if m else 0.0
     m = re.search(r"spatial sorts of this process .*?: (\d+) changed the order, ([0-9.e+-]+) s", text)
     row["sorts"], row["sortSeconds"] = (int(m.group(1)), float(m.group(2))) if m else (0, 0.0)
+    m = re.search(r"the DEM's arrays ([0-9.e+-]+) MB = [0-9.e+-]+ B per sphere at the end \(store ([0-9.e+-]+), engine "
+                  r"([0-9.e+-]+), contact candidates ([0-9.e+-]+), contact law ([0-9.e+-]+)\)", text)
+    row["arraysMB"], row["storeB"], row["engineB"], row["candidatesB"], row["lawB"] = (float(g) for g in m.groups())
     m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", open(timelog).read())
     row["peakRssMB"] = int(m.group(1)) / 1024.0
     return row
 
 
-def checkpoint_case(source, case, scene):
-    """A copy of the nozzle case `source` that continues from its checkpoint with `scene`."""
+def checkpoint_time(path):
+    """engine/time and engine/deltaT of a fiberDEM checkpoint (dem/engine/StateArchive.cpp: 8 bytes of magic,
+    then blocks of u32 name length, name, u64 element size, u64 count, the bytes; a checksum at the end)."""
+    found = {}
+    with open(path, "rb") as f:
+        f.seek(8)
+        while len(found) < 2:
+            head = f.read(4)
+            if len(head) < 4:
+                break
+            length = struct.unpack("<I", head)[0]
+            name = f.read(length).decode("latin-1")
+            size, count = struct.unpack("<QQ", f.read(16))
+            if name in ("engine/time", "engine/deltaT") and size * count == 8:
+                found[name] = struct.unpack("<d", f.read(8))[0]
+            else:
+                f.seek(size * count, 1)
+    if len(found) < 2:
+        sys.exit(f"runSortComparison.sh: error: {path} holds no engine/time and engine/deltaT")
+    return found["engine/time"], found["engine/deltaT"]
+
+
+def checkpoint_case(source, case, scene, steps):
+    """A copy of the nozzle case `source` that continues from its checkpoint with `scene` for `steps` steps."""
     os.makedirs(case)
     for entry in os.listdir(source):
         path = os.path.join(source, entry)
@@ -74,6 +100,9 @@ def checkpoint_case(source, case, scene):
                     shutil.copy2(p, os.path.join(case, "dem", f))
         elif os.path.isdir(path) and not entry.startswith("postProcessing"):
             shutil.copytree(path, os.path.join(case, entry), symlinks=True)
+    # `steps` steps from the copied checkpoint (read from the copy: a running case may have written a newer one).
+    t0, dt = checkpoint_time(os.path.join(case, "dem", "checkpoint"))
+    scene = re.sub(r"endTime\s+[0-9.e+-]+;", f"endTime {t0 + (steps + 0.5) * dt:.9g};", scene, count=1)
     with open(os.path.join(case, "constant", "fiberCloudProperties"), "w") as f:
         f.write(scene)
 
@@ -99,16 +128,7 @@ def main():
         if not os.path.isfile(ckpt):
             sys.exit(f"runSortComparison.sh: error: {ckpt} not found (run the case first)")
         scene = open(os.path.join(source, "constant", "fiberCloudProperties")).read()
-        # The checkpoint's time, from the case's log, and the step, from the scene's echo in the log.
-        log = open(os.path.join(source, "log.fiberDEM")).read()
-        m = re.findall(r"after step (\d+) \(t = ([0-9.e+-]+) s\)", log)
-        if not m:
-            sys.exit(f"runSortComparison.sh: error: {source}/log.fiberDEM names no checkpointed step")
-        t0 = float(m[-1][1])
-        dt = float(re.findall(r"deltaT ([0-9.e+-]+) s", log)[-1])
-        end = t0 + (steps + 0.5) * dt
-        scene = re.sub(r"endTime\s+[0-9.e+-]+;", f"endTime {end:.9g};", scene, count=1)
-        label = f"{os.path.basename(source)} from t = {t0:g} s"
+        label = f"{os.path.basename(source)} from t = {checkpoint_time(ckpt)[0]:g} s"
     elif mode == "default":
         flow = prepare_flow(work)
         scene = open(os.path.join(ROOT, "foam-cases", "nozzle", "constant", "fiberCloudProperties")).read()
@@ -128,7 +148,7 @@ def main():
             shutil.rmtree(case, ignore_errors=True)
             text = with_interval(scene, sort)
             if mode == "checkpoint":
-                checkpoint_case(source, case, text)
+                checkpoint_case(source, case, text, steps)
             else:
                 os.makedirs(os.path.join(case, "constant"))
                 with open(os.path.join(case, "constant", "fiberCloudProperties"), "w") as f:
@@ -141,10 +161,12 @@ def main():
             row["load"] = float(open("/proc/loadavg").read().split()[0])
             rows.append(row)
             print(row, flush=True)
-            if mode == "checkpoint":
-                shutil.rmtree(case, ignore_errors=True)  # ~1 GB per copy of the paper case
+            if mode == "checkpoint":  # ~1 GB per copy of the paper case: keep the logs only
+                for entry in os.listdir(case):
+                    if not entry.startswith("log."):
+                        shutil.rmtree(os.path.join(case, entry), ignore_errors=True)
     keys = ["sortInterval", "run", "spheres", "steps", "stepSeconds", "nsPerSphereStep", "neighbours", "flowDrag", "motion",
-            "solverSeconds", "sorts", "sortSeconds", "peakRssMB", "load"]
+            "solverSeconds", "sorts", "sortSeconds", "arraysMB", "storeB", "engineB", "candidatesB", "lawB", "peakRssMB", "load"]
     name = os.environ.get("FNZ_BENCH_NAME", "sortComparison")
     with open(os.path.join(HERE, name + ".csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)

@@ -389,7 +389,8 @@ void ContactCandidates::loadState(const StateReader& in)
     const std::size_t n = xBuild_.size();
     if (n == 0) return; // a rebuild is due
     const PairList& p = list_.pairs();
-    bool ok = affine_.size() == n && radius_.size() == n && p.j.size() == p.i.size() && p.shift.size() == p.i.size() &&
+    bool ok = affine_.size() == n && radius_.size() == n && p.j.size() == p.i.size() &&
+              p.shift.size() == (list_.periodic() ? p.i.size() : 0) &&
               wallStart_.size() == n + 1 && wallIndex_.size() == wallSphere_.size();
     for (std::size_t k = 0; ok && k < p.size(); ++k)
         ok = p.i[k] >= 0 && p.j[k] >= 0 && static_cast<std::size_t>(std::max(p.i[k], p.j[k])) < n;

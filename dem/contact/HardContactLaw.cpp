@@ -164,7 +164,7 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
     };
     parallelFor(P, serialSpheres, [&](std::size_t p) {
         const int i = pl.i[p], j = pl.j[p];
-        const Vector3d d = x[j] - x[i] + pl.shift[p];
+        const Vector3d d = x[j] - x[i] + pl.shiftOf(p);
         const double r = d.norm();
         ContactConstraint& k = constraints_[p];
         k = ContactConstraint{}; // every field anew: the slot may have held a lubrication damper last step

@@ -188,7 +188,7 @@ void HertzMindlinLaw::computeLoads(const ContactCandidates& c, const ContactInpu
     // 1. Sphere pairs: loads on i (j gets the opposite force) and torques on both.
     forEach(P, serialSpheres, [&](std::size_t p) {
         const int i = pl.i[p], j = pl.j[p];
-        const Vector3d d = x[j] - x[i] + pl.shift[p];
+        const Vector3d d = x[j] - x[i] + pl.shiftOf(p);
         const double reach = radius[i] + radius[j];
         const double r2 = d.squaredNorm();
         if (r2 >= reach * reach) {

@@ -33,7 +33,11 @@ template <class Self, class IO> void NeighborList::stateFields(Self& self, const
 }
 
 void NeighborList::saveState(StateWriter& out) const { stateFields(*this, StateSaver(out, "neighbors/")); }
-void NeighborList::loadState(const StateReader& in) { stateFields(*this, StateLoader(in, "neighbors/")); }
+void NeighborList::loadState(const StateReader& in)
+{
+    stateFields(*this, StateLoader(in, "neighbors/"));
+    if (!periodic_) pairs_.shift = {}; // checkpoints from before 2026-12-21 stored zeros here
+}
 
 // ---------------------------------------------------------------------------------------------
 // Nozzle boundary

@@ -17,7 +17,8 @@
 namespace fnz::dem {
 
 // Candidate pairs i < j (global sphere indices), sorted by (i, j), with the lattice vector to add to
-// x_j - x_i (the periodic image of j nearest to i). `incident` lists, for each sphere k, the pairs it
+// x_j - x_i (the periodic image of j nearest to i; stored only in periodic domains, empty otherwise: 24 B per
+// pair, ~140 B per sphere of a dense nozzle). `incident` lists, for each sphere k, the pairs it
 // belongs to: incident[incidentStart[k] .. incidentStart[k + 1]), in increasing pair order.
 struct PairList {
     std::vector<int> i, j;
@@ -25,6 +26,7 @@ struct PairList {
     std::vector<int> incidentStart, incident;
 
     std::size_t size() const { return i.size(); }
+    Eigen::Vector3d shiftOf(std::size_t p) const { return shift.empty() ? Eigen::Vector3d::Zero() : shift[p]; }
     static std::uint64_t key(int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); }
 };
 
@@ -58,6 +60,7 @@ public:
     void removeSpheres(const std::vector<int>& oldToNew, std::size_t count);
 
     const PairList& pairs() const { return pairs_; }
+    bool periodic() const { return periodic_; } // pairs carry their lattice vectors
     double skin() const { return skin_; }
     long builds() const { return builds_; }
     // Bytes of the pairs, their incidence and the cell-list scratch.
@@ -86,6 +89,7 @@ private:
     // incidentStart and incident of the pairs, for n spheres.
     void index(std::size_t n);
     Domain domain_;
+    bool periodic_ = false; // a periodic axis: PairList::shift is kept
     double skin_ = 0.0;
     PairList pairs_;
     long builds_ = 0;

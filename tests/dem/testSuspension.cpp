@@ -93,10 +93,11 @@ TEST_CASE("the neighbour list finds every pair within the cutoff, with its perio
             }
         INFO((periodic ? "periodic" : "bounded") << ": " << p.size() << " pairs, brute force " << expected.size());
         REQUIRE(p.size() == expected.size());
+        CHECK(p.shift.size() == (periodic ? p.size() : 0)); // lattice vectors only where there are images
         for (std::size_t k = 0; k < p.size(); ++k) {
             const auto it = expected.find({p.i[k], p.j[k]});
             REQUIRE(it != expected.end());
-            CHECK((x[p.j[k]] - x[p.i[k]] + p.shift[k] - it->second).norm() < 1e-18);
+            CHECK((x[p.j[k]] - x[p.i[k]] + p.shiftOf(k) - it->second).norm() < 1e-18);
             if (k > 0) CHECK(fnz::dem::PairList::key(p.i[k - 1], p.j[k - 1]) < fnz::dem::PairList::key(p.i[k], p.j[k]));
         }
         // Every pair is listed under both of its spheres.
