@@ -23,6 +23,7 @@ add_library(fnz_nozzlepost
   nozzle/CellOrientation.cpp
   nozzle/FoamFieldWriter.cpp
   nozzle/SteadyOrientation.cpp
+  nozzle/OutletProfile.cpp
   nozzle/NozzleFrameStats.cpp
   nozzle/AlignmentContacts.cpp
   nozzle/WallLoads.cpp)

@@ -13,6 +13,7 @@
 #include "InputError.h"
 #include "NozzleFrameStats.h"
 #include "NozzleSettings.h"
+#include "OutletProfile.h"
 #include "Plots.h"
 #include "SteadyOrientation.h"
 #include "StreamlineCommand.h"
@@ -37,6 +38,7 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr int outletRadialBins = 8; // equal bins in r / R_outlet for the outlet profile table
+constexpr std::size_t outletMinBinSamples = 10; // exits a bin needs to enter the flow-weighted A_zz
 // (i, j) of A11, A12, A13, A22, A23: the components whose errors follow AzzStdError in regionsSteady.csv.
 constexpr std::array<std::pair<int, int>, 5> otherComponents{{{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}}};
 
@@ -196,28 +198,31 @@ OutletEstimate outletEstimate(const fs::path& caseDir, const std::vector<FrameSt
     return e;
 }
 
-void writeOutletRadial(const fs::path& dir, const OutletEstimate& e, double outletRadius)
+// The outlet profile (outletRadial.csv) and the flow-weighted A_zz of its bins (exits only: the frames' outlet
+// slab is weighted by the flux already).
+FlowWeightedAzz writeOutletRadial(const fs::path& dir, const OutletEstimate& e, const FoamFlow& flow, double zOutlet,
+                                  double outletRadius)
 {
     std::ostringstream t;
     t.precision(10);
-    t << "xiLo,xiHi,samples,Azz,AzzStdError\n";
+    t << "xiLo,xiHi,samples,Azz,AzzStdError,flowFraction\n";
+    FlowWeightedAzz weighted;
+    weighted.azz = weighted.stdError = nan;
     if (e.source == "exits") {
-        std::vector<double> sum(outletRadialBins, 0.0), sum2(outletRadialBins, 0.0);
-        std::vector<std::size_t> n(outletRadialBins, 0);
+        std::vector<double> xi, pzz;
         for (std::size_t k = e.steady.discarded; k < e.samples.size(); ++k) {
-            const double xi = e.radius[k] / outletRadius;
-            const auto b = std::min<std::size_t>(outletRadialBins - 1, static_cast<std::size_t>(xi * outletRadialBins));
-            const double x = e.samples[k](2, 2);
-            sum[b] += x, sum2[b] += x * x, ++n[b];
+            xi.push_back(e.radius[k] / outletRadius);
+            pzz.push_back(e.samples[k](2, 2));
         }
-        for (int b = 0; b < outletRadialBins; ++b) {
-            const double c = static_cast<double>(n[b]), mean = n[b] ? sum[b] / c : nan;
-            const double sd = n[b] > 1 ? std::sqrt(std::max(0.0, (sum2[b] - c * mean * mean) / (c - 1.0))) : nan;
-            t << static_cast<double>(b) / outletRadialBins << ',' << static_cast<double>(b + 1) / outletRadialBins << ','
-              << n[b] << ',' << mean << ',' << sd / std::sqrt(c) << '\n';
-        }
+        // The axial flux a quarter of the outlet radius above the outlet plane (the developed capillary flow).
+        const FluxProfile flux = fluxProfile(flow.function(), zOutlet + 0.25 * outletRadius, outletRadius);
+        const std::vector<OutletBin> bins = outletBins(xi, pzz, outletRadialBins, &flux, outletRadius);
+        for (const OutletBin& b : bins)
+            t << b.xiLo << ',' << b.xiHi << ',' << b.samples << ',' << b.azz << ',' << b.stdError << ',' << b.flowFraction << '\n';
+        weighted = flowWeightedAzz(bins, outletMinBinSamples);
     }
     foam::writeFileAtomic(dir / "outletRadial.csv", t.str());
+    return weighted;
 }
 
 // ---- the orientation field on the mesh ------------------------------------------------------
@@ -561,7 +566,8 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
     if (outlet.steady.transientAtLimit)
         log << "fiberPost: warning: MSER put the end of the transient at the half-way limit of the " << outlet.source
             << " series: the outlet may not have reached a steady state yet\n";
-    writeOutletRadial(dir, outlet, g.outletRadius());
+    const FoamFlow flow(caseDir, s.flowTime, s.schemes);
+    const FlowWeightedAzz weighted = writeOutletRadial(dir, outlet, flow, 0.0, g.outletRadius()); // outlet at z = 0
 
     // 3. Regions, histograms.
     std::vector<double> steadyFraction;
@@ -577,7 +583,6 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
 
     // 4. The streamline Folgar-Tucker model on the same flow; 5. the binned orientation field; 6. the
     // fiber-wall loads over the steady window (printed below).
-    const FoamFlow flow(caseDir, s.flowTime, s.schemes);
     const StreamlineModelResult ft = runStreamlineAnalysis(flow, s, dir, out);
     std::size_t fieldFrames = 0, outside = 0, samples = 0;
     if (s.meshFields) samples = writeMeshFields(flow, reader, steadyStart, fieldFrames, outside);
@@ -596,7 +601,7 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
     sum << "outletSource,outletAzz,outletAzzStdError,outletSamples,discarded,steadyStart,startDetected,"
            "transientAtLimit,batches,batchSize,batchLag1,naiveStdError,streamlineAzz,streamlinesReached,closure,Ci,"
            "CiSource,aspectRatio,section,volumeFractionCentre,volumeFractionEdge,volumeFractionSection,frames,"
-           "outletRadius\n";
+           "outletRadius,outletAzzFlowWeighted,outletAzzFlowWeightedStdError,outletUnsampledFlow\n";
     const SteadyOrientation& st = outlet.steady;
     sum << (outlet.source.empty() ? "none" : outlet.source) << ',' << (outlet.source.empty() ? nan : st.a(2, 2)) << ','
         << (outlet.source.empty() ? nan : st.standardError(2, 2)) << ',' << st.samples - st.discarded << ','
@@ -604,7 +609,8 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
         << st.zz.batches << ',' << st.zz.batchSize << ',' << st.zz.lag1 << ',' << st.zz.naiveError << ','
         << ft.outletA(2, 2) << ',' << ft.reached << ',' << closureName(s.closure) << ',' << s.ci << ',' << s.ciSource
         << ',' << s.aspectRatio << ',' << section << ',' << phiCentre << ',' << phiEdge << ',' << phiSection << ','
-        << stats.size() << ',' << g.outletRadius() << '\n';
+        << stats.size() << ',' << g.outletRadius() << ',' << weighted.azz << ',' << weighted.stdError << ','
+        << (outlet.source == "exits" ? weighted.unsampledFlow : nan) << '\n';
     foam::writeFileAtomic(dir / "nozzleSummary.csv", sum.str());
     runPlot("plotNozzle.py", {dir.string()}, log);
     runPlot("plotStreamlineFT.py",
@@ -619,6 +625,11 @@ int runNozzleCommand(const fs::path& caseDir, std::ostream& out, std::ostream& l
         out << "fiberPost: outlet A_zz: no fiber has reached the outlet slab yet (no exits.csv rows either)\n";
     else
         out << "fiberPost: outlet A_zz = " << describeOutlet(outlet) << "\n";
+    if (outlet.source == "exits")
+        out << "fiberPost: outlet A_zz weighted by the flow through its " << outletRadialBins << " radial bins = " << weighted.azz
+            << " +- " << weighted.stdError << " (outletRadial.csv; " << 100.0 * weighted.unsampledFlow
+            << " % of the flow is in bins with fewer than " << outletMinBinSamples << " exits and left out"
+            << (weighted.unsampledFlow > 0.01 ? ": the exits do not sample the whole outlet yet" : "") << ")\n";
     out << "fiberPost: streamline Folgar-Tucker outlet A_zz = " << ft.outletA(2, 2) << " (" << closureName(s.closure)
         << ", Ci " << s.ci << ", " << ft.reached << " streamlines)\n"
         << "fiberPost: volume fraction in the " << section << ": centre (" << centreName.substr(section.size() + 1)

@@ -27,6 +27,16 @@ double FluxProfile::radiusAtFraction(double q) const
     return radius[i - 1] + s * (radius[i] - radius[i - 1]);
 }
 
+double FluxProfile::fluxBelow(double r) const
+{
+    if (radius.size() < 2) return 0.0;
+    if (r <= radius.front()) return cumulativeFlux.front();
+    if (r >= radius.back()) return cumulativeFlux.back();
+    const std::size_t i = static_cast<std::size_t>(std::upper_bound(radius.begin(), radius.end(), r) - radius.begin());
+    const double s = (r - radius[i - 1]) / (radius[i] - radius[i - 1]);
+    return cumulativeFlux[i - 1] + s * (cumulativeFlux[i] - cumulativeFlux[i - 1]);
+}
+
 FluxProfile fluxProfile(const FlowFn& flow, double z, double maxRadius, const FluxSampling& sampling)
 {
     if (sampling.radialSamples < 2 || sampling.azimuths < 1 || !(maxRadius > 0.0))

@@ -19,6 +19,8 @@ struct FluxProfile {
     double flowRate() const { return cumulativeFlux.empty() ? 0.0 : cumulativeFlux.back(); }
     // r with Q(r) = q Q(maxRadius), 0 <= q <= 1 (linear interpolation of the samples).
     double radiusAtFraction(double q) const;
+    // Q(r), m3/s (linear interpolation of the samples; Q(maxRadius) beyond).
+    double fluxBelow(double r) const;
 };
 
 struct FluxSampling {

@@ -277,6 +277,23 @@ TEST_CASE("fiberPost -case DIR on a nozzle scene: regions, outlet A_zz from exit
     CHECK(num(summary, "streamlineAzz") < 1.0);
     CHECK(r.output.find("fiberPost: outlet A_zz = ") != std::string::npos);
     CHECK(r.output.find("volume fraction in the cone: centre (r0-0.5)") != std::string::npos);
+    // The synthetic exits are uniform over the outlet area with p_z independent of r: weighting the radial bins
+    // by the flow gives the same mean within a few SE, and every bin is sampled. The converged nozzle's
+    // outlet flow is developed (Newtonian, Poiseuille-like): the bins' flow fractions within 0.02 of
+    // (1 - a^2)^2 - (1 - b^2)^2 and summing to 1.
+    CHECK(r.output.find("fiberPost: outlet A_zz weighted by the flow through its 8 radial bins = ") != std::string::npos);
+    CHECK(num(summary, "outletUnsampledFlow") == 0.0);
+    CHECK(num(summary, "outletAzzFlowWeighted") == Approx(num(summary, "outletAzz")).margin(4.0 * num(summary, "outletAzzFlowWeightedStdError")));
+    CHECK(num(summary, "outletAzzFlowWeightedStdError") > se);
+    const auto radial = readCsv(out / "outletRadial.csv");
+    REQUIRE(radial.size() == 8);
+    double flowSum = 0.0;
+    for (const auto& row : radial) {
+        const double a = num(row, "xiLo"), b = num(row, "xiHi");
+        CHECK(num(row, "flowFraction") == Approx(std::pow(1 - a * a, 2) - std::pow(1 - b * b, 2)).margin(0.02));
+        flowSum += num(row, "flowFraction");
+    }
+    CHECK(flowSum == Approx(1.0).margin(1e-9));
 
     // Per-fiber table of the last frame: envelope volume and the state bits.
     const auto fibers = readCsv(out / "fibers.csv");

@@ -1,5 +1,6 @@
 // Folgar-Tucker along streamlines (postproc/nozzle/StreamlineFolgarTucker.h) in analytic flows
 // whose trajectories and orientation have independent solutions, and the seeding's flux weights.
+#include "OutletProfile.h"
 #include "StreamlineFolgarTucker.h"
 #include "StreamlineSeeding.h"
 
@@ -232,4 +233,54 @@ TEST_CASE("seeds outside a faceted wall are moved inward and flagged", "[postpro
     }
     // Seeds beyond 0.97 R: flux fraction 1 - (1 - 0.97^2)^2 -> the last 0.35 % of 200 seeds.
     CHECK(moved == 1);
+}
+
+TEST_CASE("outlet bins carry the flow's share of each annulus; the flow-weighted A_zz weights the sampled bins",
+          "[postproc][outlet]")
+{
+    // Poiseuille: Q(xi)/Q = 1 - (1 - xi^2)^2, so the annulus [a, b] carries (1 - a^2)^2 - (1 - b^2)^2.
+    const double R = 2e-4;
+    const FlowFn pipe = poiseuille(R, 0.01, R / 10);
+    FluxSampling sampling;
+    sampling.radialSamples = 2000;
+    const FluxProfile flux = fluxProfile(pipe, 0.5e-3, R, sampling);
+    // Exits at known radii and p_z^2: bin b (of 4) holds b + 2 exits with p_z^2 = 0.9 - 0.1 b +- 0.05.
+    std::vector<double> xi, pzz;
+    for (int b = 0; b < 4; ++b)
+        for (int k = 0; k < b + 2; ++k) {
+            xi.push_back(0.25 * b + 0.1);
+            pzz.push_back(0.9 - 0.1 * b + (k % 2 ? 0.05 : -0.05));
+        }
+    xi.push_back(1.02); // at the faceted wall's radius: the last bin
+    pzz.push_back(0.6);
+    const std::vector<OutletBin> bins = outletBins(xi, pzz, 4, &flux, R);
+    REQUIRE(bins.size() == 4);
+    double total = 0.0;
+    for (int b = 0; b < 4; ++b) {
+        const double lo = 0.25 * b, hi = lo + 0.25;
+        INFO("bin " << b);
+        CHECK(bins[b].xiLo == lo);
+        CHECK(bins[b].xiHi == hi);
+        CHECK(bins[b].flowFraction == Approx(std::pow(1 - lo * lo, 2) - std::pow(1 - hi * hi, 2)).margin(1e-5));
+        total += bins[b].flowFraction;
+    }
+    CHECK(total == Approx(1.0).margin(1e-12));
+    CHECK(bins[0].samples == 2);
+    CHECK(bins[3].samples == 6);
+    CHECK(bins[1].azz == Approx((0.75 + 0.85 + 0.75) / 3.0).epsilon(1e-12));
+    // Bin 1: 3 exits 0.75, 0.85, 0.75: sd sqrt(1/300), SE sd / sqrt(3).
+    CHECK(bins[1].stdError == Approx(std::sqrt(1.0 / 300.0 / 3.0)).epsilon(1e-9));
+    CHECK(bins[3].azz == Approx((3 * 0.55 + 2 * 0.65 + 0.6) / 6.0).epsilon(1e-12));
+    // Bins with at least 4 exits (2 and 3) only: their weighted mean, and the flow of bins 0 and 1 left out.
+    const double w2 = bins[2].flowFraction, w3 = bins[3].flowFraction, W = w2 + w3;
+    const FlowWeightedAzz r = flowWeightedAzz(bins, 4);
+    CHECK(r.azz == Approx((w2 * bins[2].azz + w3 * bins[3].azz) / W).epsilon(1e-12));
+    CHECK(r.stdError == Approx(std::hypot(w2 * bins[2].stdError, w3 * bins[3].stdError) / W).epsilon(1e-12));
+    CHECK(r.unsampledFlow == Approx(1.0 - W / total).epsilon(1e-12));
+    CHECK(r.unsampledFlow == Approx(1.0 - std::pow(1 - 0.25, 2)).margin(1e-5)); // the flow inside xi = 0.5: 1 - (1 - 1/4)^2
+    // No bin qualifies: NaN, all of the flow left out; no flux profile: no flow fractions.
+    const FlowWeightedAzz none = flowWeightedAzz(bins, 100);
+    CHECK(std::isnan(none.azz));
+    CHECK(none.unsampledFlow == 1.0);
+    for (const OutletBin& b : outletBins(xi, pzz, 4, nullptr, R)) CHECK(b.flowFraction == 0.0);
 }
