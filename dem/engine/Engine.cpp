@@ -144,21 +144,24 @@ void Engine::cacheDragStep()
     dragStep_ = c;
 }
 
-void Engine::resizeSphereArrays()
+void Engine::resizeSphereArrays(std::size_t firstNewFiber)
 {
-    // Per-sphere arrays of the engine follow the store (new spheres start with the listed values).
+    // Per-sphere arrays of the engine follow the store (new spheres start with the listed values); the
+    // fibers from firstNewFiber on get their contact masses and room in the scratch (an insertion: its
+    // fiber only, not a pass over the million spheres already there).
     const std::size_t n = store_.spheres.size();
     sphereFields(*this, [&](const char*, auto& v, const auto& fill) { growTo(v, n, fill); });
     const FiberArrays& f = store_.fibers;
-    for (std::size_t fiber = 0; fiber < f.size(); ++fiber)
+    std::size_t largest = firstNewFiber > 0 && !work_->scratch.empty() ? work_->scratch.front().r.size() : 0;
+    for (std::size_t fiber = firstNewFiber; fiber < f.size(); ++fiber) {
         for (int k = f.firstSphere[fiber]; k < f.firstSphere[fiber] + f.sphereCount[fiber]; ++k)
             contactMass_[k] = scene_.fibers.model == FiberModel::rigid ? template_.mass * f.sphereCount[fiber]
                                                                           : store_.spheres.mass[k];
+        largest = std::max(largest, static_cast<std::size_t>(f.sphereCount[fiber]));
+    }
     mobility_.resize(f.size(), Matrix6d::Zero());
     fiberVelocity_.resize(f.size(), Vector6d::Zero());
-    int largest = 0;
-    for (int c : f.sphereCount) largest = std::max(largest, c);
-    work_->resize(static_cast<std::size_t>(largest), threadCount());
+    work_->resize(largest, threadCount());
 }
 
 void Engine::fail(int fiber, const std::string& term, const std::string& what) const
@@ -668,7 +671,7 @@ int Engine::insertFiber(const Vector3d& centre, const Quaterniond& attitude)
 {
     const int n = addFiber(store_, template_, centre, attitude.normalized());
     work_->implicit.push_back(std::make_unique<Workspace::Implicit>());
-    resizeSphereArrays();
+    resizeSphereArrays(static_cast<std::size_t>(n));
     const FiberArrays& f = store_.fibers;
     SphereArrays& s = store_.spheres;
     const int first = f.firstSphere[n], count = f.sphereCount[n];

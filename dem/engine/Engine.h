@@ -241,7 +241,7 @@ private:
     // Reports the first intact spring of a truss fiber (sphere positions x) strained beyond the runaway limit.
     void failRunawaySpring(int fiber, std::span<const Eigen::Vector3d> x) const;
     void watchdog();
-    void resizeSphereArrays();
+    void resizeSphereArrays(std::size_t firstNewFiber = 0);
     void cacheDragStep();
     // Every per-sphere array of the engine, once (name, array, value of a new sphere): resizing, removal,
     // checkpoints and their length checks iterate this list.
