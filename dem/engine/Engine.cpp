@@ -709,9 +709,7 @@ bool Engine::sortFibers()
 {
     const auto start = std::chrono::steady_clock::now();
     const std::vector<int> order = spatialOrder(store_.fibers.centroid);
-    bool moved = false;
-    for (std::size_t n = 0; n < order.size() && !moved; ++n) moved = order[n] != static_cast<int>(n);
-    if (!moved) return false;
+    if (std::is_sorted(order.begin(), order.end())) return false; // the identity: already in order
     const std::vector<int> map = reorderFibers(store_, order);
     std::vector<std::unique_ptr<Workspace::Implicit>> implicit(order.size());
     for (std::size_t n = 0; n < order.size(); ++n) implicit[n] = std::move(work_->implicit[static_cast<std::size_t>(order[n])]);

@@ -36,7 +36,7 @@ void NeighborList::saveState(StateWriter& out) const { stateFields(*this, StateS
 void NeighborList::loadState(const StateReader& in)
 {
     stateFields(*this, StateLoader(in, "neighbors/"));
-    if (!periodic_) pairs_.shift = {}; // checkpoints from before 2026-12-21 stored zeros here
+    if (!domain_.periodic) pairs_.shift = {}; // checkpoints from before 2026-12-21 stored zeros here
 }
 
 // ---------------------------------------------------------------------------------------------

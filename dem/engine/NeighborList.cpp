@@ -22,10 +22,7 @@ constexpr double maxCellsPerSphere = 16.0;
 
 } // namespace
 
-NeighborList::NeighborList(const Domain& domain, double skin)
-    : domain_(domain), periodic_(domain.periodicAxis(0) || domain.periodicAxis(1) || domain.periodicAxis(2)), skin_(skin)
-{
-}
+NeighborList::NeighborList(const Domain& domain, double skin) : domain_(domain), skin_(skin) {}
 
 void NeighborList::build(std::span<const Vector3d> x, std::span<const double> radius, std::span<const int> fiber,
                          std::span<const int> ring)
@@ -163,11 +160,11 @@ void NeighborList::build(std::span<const Vector3d> x, std::span<const double> ra
     });
     pairs_.i.resize(rows.size());
     pairs_.j.resize(rows.size());
-    if (periodic_) pairs_.shift.resize(rows.size());
+    if (periodic) pairs_.shift.resize(rows.size());
     for (std::size_t p = 0; p < rows.size(); ++p) {
         pairs_.i[p] = rows[p].i;
         pairs_.j[p] = rows[p].j;
-        if (periodic_) pairs_.shift[p] = rows[p].shift;
+        if (periodic) pairs_.shift[p] = rows[p].shift;
     }
 
     index(n);
@@ -255,21 +252,21 @@ void NeighborList::addSpheres(std::span<const Vector3d> x, std::span<const doubl
     const std::size_t total = pairs_.size() + added.size();
     merged.i.reserve(total);
     merged.j.reserve(total);
-    if (periodic_) merged.shift.reserve(total);
+    if (domain_.periodic) merged.shift.reserve(total);
     std::size_t p = 0;
     for (const Pair& q : added) {
         for (; p < pairs_.size() && PairList::key(pairs_.i[p], pairs_.j[p]) < PairList::key(q.i, q.j); ++p) {
             merged.i.push_back(pairs_.i[p]);
             merged.j.push_back(pairs_.j[p]);
-            if (periodic_) merged.shift.push_back(pairs_.shift[p]);
+            if (domain_.periodic) merged.shift.push_back(pairs_.shift[p]);
         }
         merged.i.push_back(q.i);
         merged.j.push_back(q.j);
-        if (periodic_) merged.shift.push_back(q.shift);
+        if (domain_.periodic) merged.shift.push_back(q.shift);
     }
     merged.i.insert(merged.i.end(), pairs_.i.begin() + static_cast<std::ptrdiff_t>(p), pairs_.i.end());
     merged.j.insert(merged.j.end(), pairs_.j.begin() + static_cast<std::ptrdiff_t>(p), pairs_.j.end());
-    if (periodic_)
+    if (domain_.periodic)
         merged.shift.insert(merged.shift.end(), pairs_.shift.begin() + static_cast<std::ptrdiff_t>(p), pairs_.shift.end());
     pairs_ = std::move(merged);
     index(n);
@@ -283,12 +280,12 @@ void NeighborList::removeSpheres(const std::vector<int>& oldToNew, std::size_t c
         if (a < 0 || b < 0) continue;
         pairs_.i[out] = a;
         pairs_.j[out] = b;
-        if (periodic_) pairs_.shift[out] = pairs_.shift[p];
+        if (domain_.periodic) pairs_.shift[out] = pairs_.shift[p];
         ++out;
     }
     pairs_.i.resize(out);
     pairs_.j.resize(out);
-    if (periodic_) pairs_.shift.resize(out);
+    if (domain_.periodic) pairs_.shift.resize(out);
     index(count);
 }
 

@@ -60,7 +60,7 @@ public:
     void removeSpheres(const std::vector<int>& oldToNew, std::size_t count);
 
     const PairList& pairs() const { return pairs_; }
-    bool periodic() const { return periodic_; } // pairs carry their lattice vectors
+    bool periodic() const { return domain_.periodic; } // pairs carry their lattice vectors
     double skin() const { return skin_; }
     long builds() const { return builds_; }
     // Bytes of the pairs, their incidence and the cell-list scratch.
@@ -89,7 +89,6 @@ private:
     // incidentStart and incident of the pairs, for n spheres.
     void index(std::size_t n);
     Domain domain_;
-    bool periodic_ = false; // a periodic axis: PairList::shift is kept
     double skin_ = 0.0;
     PairList pairs_;
     long builds_ = 0;
