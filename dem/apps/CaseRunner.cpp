@@ -45,6 +45,10 @@ io::FiberFrame currentFrame(Engine& engine)
     fr.velocity = s.spheres.v;
     fr.angularVelocity = s.spheres.omega;
     fr.radius = s.spheres.radius;
+    // Sized up front: growing by doubling would leave up to half of each unused at a million spheres.
+    fr.sphereFiber.reserve(s.spheres.size());
+    fr.bondSpheres.reserve(s.bonds.size());
+    fr.bondState.reserve(s.bonds.size());
     for (int n : s.spheres.fiber) fr.sphereFiber.push_back(f.id[n]);
     for (std::size_t b = 0; b < s.bonds.size(); ++b) {
         fr.bondSpheres.push_back({s.bonds.i[b], s.bonds.j[b]});
@@ -335,6 +339,7 @@ RunSummary runCase(const fs::path& caseDir, std::ostream& log, const RunOptions&
         pendingExits.str("");
     };
     auto writeFrame = [&] {
+        engine.releaseScratch(); // a million spheres' list scratch (~120 MB) is not held beside the frame's copies
         writer->write(currentFrame(engine));
         if (!boundary) return;
         const FiberBalance& b = boundary->balance();

@@ -116,6 +116,8 @@ public:
     double skin() const { return skin_; }
     double baseSkin() const { return baseSkin_; }
     const NeighborList& neighbors() const { return list_; }
+    // Frees the neighbour search's scratch until the next build (NeighborList::releaseScratch).
+    void releaseScratch() { list_.releaseScratch(); }
     bool built() const { return !xBuild_.empty(); }
 
     // Checkpoints: lists and the staleness state, exactly.

@@ -94,7 +94,8 @@ Engine::Engine(SceneParams scene) : scene_(std::move(scene)), work_(std::make_un
     cacheDragStep();
     resizeSphereArrays();
     xStart_ = store_.spheres.x;
-    for (std::size_t f = 0; f < store_.fibers.size(); ++f) work_->implicit.push_back(std::make_unique<Workspace::Implicit>());
+    if (implicitElastic())
+        for (std::size_t f = 0; f < store_.fibers.size(); ++f) work_->implicit.push_back(std::make_unique<Workspace::Implicit>());
     const double length = scene_.fibers.layout.length();
     const double runaway = runawayLengths * length + plan_.deltaT * scene_.flow.speedScale(length);
     runawayDistance2_ = runaway * runaway;
@@ -150,7 +151,10 @@ void Engine::resizeSphereArrays(std::size_t firstNewFiber)
     // fibers from firstNewFiber on get their contact masses and room in the scratch (an insertion: its
     // fiber only, not a pass over the million spheres already there).
     const std::size_t n = store_.spheres.size();
-    sphereFields(*this, [&](const char*, auto& v, const auto& fill) { growTo(v, n, fill); });
+    sphereFields(*this, [&](const char*, auto& v, const auto& fill, bool used) {
+        if (used) growTo(v, n, fill);
+        else std::decay_t<decltype(v)>().swap(v); // kept empty, its memory released
+    });
     const FiberArrays& f = store_.fibers;
     std::size_t largest = firstNewFiber > 0 && !work_->scratch.empty() ? work_->scratch.front().r.size() : 0;
     for (std::size_t fiber = firstNewFiber; fiber < f.size(); ++fiber) {
@@ -280,14 +284,16 @@ void Engine::accumulateLoads()
 {
     // The loads every integrator reads: external plus contact loads at the start of the step (frozen over it).
     if (!candidates_ || law_->needsMobility()) {
-        // No contacts, or constraints (solved with the motion, stepRigidConstrained).
-        loadF_ = externalForce_;
-        loadT_ = externalTorque_;
+        // No contacts, or constraints (solved with the motion, stepRigidConstrained): the external loads, if any.
+        if (externalLoads_) {
+            loadF_ = externalForce_;
+            loadT_ = externalTorque_;
+        }
     } else {
         contactLoads();
         parallelFor(store_.spheres.size(), serialSpheres, [&](std::size_t k) {
-            loadF_[k] = externalForce_[k] + contactF_[k];
-            loadT_[k] = externalTorque_[k] + contactT_[k];
+            loadF_[k] = externalLoads_ ? Vector3d(externalForce_[k] + contactF_[k]) : contactF_[k];
+            loadT_[k] = externalLoads_ ? Vector3d(externalTorque_[k] + contactT_[k]) : contactT_[k];
         });
     }
 }
@@ -404,7 +410,7 @@ void Engine::tallyWallLoads()
 void Engine::integrate()
 {
     // Motion over dt with the scene's fiber model and scheme (bond loads are evaluated inside, at the
-    // states the scheme needs; every integrator reads loadF_, loadT_).
+    // states the scheme needs; every integrator reads loadF_, loadT_ where summedLoads(), zero otherwise).
     const bool elastic = scene_.fibers.model == FiberModel::elastic;
     switch (scene_.time.scheme) {
     case TimeScheme::euler:
@@ -428,6 +434,34 @@ bool Engine::explicitElastic() const
 {
     return scene_.fibers.model == FiberModel::elastic &&
            (scene_.time.scheme == TimeScheme::euler || scene_.time.scheme == TimeScheme::exponential);
+}
+
+void Engine::releaseScratch()
+{
+    if (candidates_) candidates_->releaseScratch();
+}
+
+bool Engine::implicitElastic() const
+{
+    return scene_.fibers.model == FiberModel::elastic &&
+           (scene_.time.scheme == TimeScheme::implicitEuler || scene_.time.scheme == TimeScheme::bdf2);
+}
+
+bool Engine::summedLoads() const { return externalLoads_ || (law_ && !law_->needsMobility()); }
+
+std::vector<Vector3d>& Engine::externalForce()
+{
+    if (!externalLoads_) {
+        externalLoads_ = true;
+        resizeSphereArrays();
+    }
+    return externalForce_;
+}
+
+std::vector<Vector3d>& Engine::externalTorque()
+{
+    externalForce();
+    return externalTorque_;
 }
 
 bool Engine::meanMotion() const
@@ -490,7 +524,7 @@ void Engine::fiberMobility()
                             std::span<const Vector3d>(&omegaF_[first], count), std::span(&Sp_[first], count),
                             std::span(&Cr_[first], count));
         Vector6d external = Vector6d::Zero();
-        for (int k = 0; k < count; ++k) {
+        for (int k = 0; k < count && externalLoads_; ++k) {
             external.head<3>() += externalForce_[first + k];
             external.tail<3>() += w.r[k].cross(externalForce_[first + k]) + externalTorque_[first + k];
         }
@@ -670,7 +704,7 @@ FiberContactFields Engine::fiberContactFields() const
 int Engine::insertFiber(const Vector3d& centre, const Quaterniond& attitude)
 {
     const int n = addFiber(store_, template_, centre, attitude.normalized());
-    work_->implicit.push_back(std::make_unique<Workspace::Implicit>());
+    if (implicitElastic()) work_->implicit.push_back(std::make_unique<Workspace::Implicit>());
     resizeSphereArrays(static_cast<std::size_t>(n));
     const FiberArrays& f = store_.fibers;
     SphereArrays& s = store_.spheres;
@@ -685,8 +719,10 @@ int Engine::insertFiber(const Vector3d& centre, const Quaterniond& attitude)
         s.omega[k] = stepOmega_[k] = omegaF_[k];
         // The previous step's increments of a fiber that moved with the flow: BDF2's history (zero would
         // make the first step of an inserted elastic fiber 2/3 of the flow's motion).
-        lastDx_[k] = plan_.deltaT * u_[k];
-        lastTheta_[k] = plan_.deltaT * omegaF_[k];
+        if (implicitElastic()) {
+            lastDx_[k] = plan_.deltaT * u_[k];
+            lastTheta_[k] = plan_.deltaT * omegaF_[k];
+        }
         xStart_[k] = s.x[k];
         if (scene_.physics.drag) sphereDrag(k, Vector3d::Zero());
     }
@@ -698,10 +734,12 @@ void Engine::removeFibers(const std::vector<int>& fibers)
     std::vector<unsigned char> gone(store_.fibers.size(), 0);
     for (int n : fibers) gone[n] = 1;
     const std::vector<int> map = dem::removeFibers(store_, fibers);
-    std::size_t out = 0;
-    for (std::size_t n = 0; n < gone.size(); ++n)
-        if (!gone[n]) work_->implicit[out++] = std::move(work_->implicit[n]);
-    work_->implicit.resize(out);
+    if (implicitElastic()) {
+        std::size_t out = 0;
+        for (std::size_t n = 0; n < gone.size(); ++n)
+            if (!gone[n]) work_->implicit[out++] = std::move(work_->implicit[n]);
+        work_->implicit.resize(out);
+    }
     renumberSpheres(map);
 }
 
@@ -711,9 +749,11 @@ bool Engine::sortFibers()
     const std::vector<int> order = spatialOrder(store_.fibers.centroid);
     if (std::is_sorted(order.begin(), order.end())) return false; // the identity: already in order
     const std::vector<int> map = reorderFibers(store_, order);
-    std::vector<std::unique_ptr<Workspace::Implicit>> implicit(order.size());
-    for (std::size_t n = 0; n < order.size(); ++n) implicit[n] = std::move(work_->implicit[static_cast<std::size_t>(order[n])]);
-    work_->implicit.swap(implicit);
+    if (implicitElastic()) {
+        std::vector<std::unique_ptr<Workspace::Implicit>> implicit(order.size());
+        for (std::size_t n = 0; n < order.size(); ++n) implicit[n] = std::move(work_->implicit[static_cast<std::size_t>(order[n])]);
+        work_->implicit.swap(implicit);
+    }
     renumberSpheres(map);
     ++sortStats_.sorts;
     sortStats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -723,7 +763,9 @@ bool Engine::sortFibers()
 void Engine::renumberSpheres(const std::vector<int>& map)
 {
     const std::size_t ns = store_.spheres.size();
-    sphereFields(*this, [&](const char*, auto& v, const auto& fill) { remapArray(v, map, ns, fill); });
+    sphereFields(*this, [&](const char*, auto& v, const auto& fill, bool used) {
+        if (used) remapArray(v, map, ns, fill);
+    });
     if (law_) law_->remap(map, *candidates_);
     if (candidates_) {
         candidates_->remap(map);
@@ -759,6 +801,7 @@ Vector6d Engine::externalLoad(int first, int count, const std::vector<Vector3d>&
     const std::vector<Vector3d>& F = loadF_;
     const std::vector<Vector3d>& T = loadT_;
     Vector6d load = Vector6d::Zero();
+    if (!summedLoads()) return load;
     for (int k = 0; k < count; ++k) {
         load.head<3>() += F[first + k];
         load.tail<3>() += r[k].cross(F[first + k]) + T[first + k];
@@ -980,7 +1023,7 @@ void Engine::stepElasticExplicit(bool inertial)
                 s.v[g].setZero();
                 s.omega[g].setZero();
             } else {
-                move(g, w.F[k] + loadF_[g], bondTorque + loadT_[g]);
+                move(g, w.F[k] + loadForce(g), bondTorque + loadTorque(g));
             }
             // The watchdog's test, made here while the start position is at hand (watchdog() reports the
             // first sphere that fails it). A non-finite position fails the distance test; truss spheres
@@ -1028,7 +1071,7 @@ void Engine::checkBreakage()
             if (bondBreaks(scene_.fibers.bondMaterial, stress)) {
                 b.broken[m] = 1;
                 ++broken;
-                work_->implicit[n]->valid = false;
+                if (implicitElastic()) work_->implicit[n]->valid = false;
                 continue;
             }
             // A truss bond's stress is its axial force over the section: the strain follows from it.

@@ -145,9 +145,10 @@ public:
     const std::vector<Eigen::Vector3d>& contactTorque() const { return contactT_; }
 
     // Per-sphere external loads (zero unless set; added to the contact loads) and fixed spheres
-    // (clamped in position and orientation), for tests and later modules.
-    std::vector<Eigen::Vector3d>& externalForce() { return externalForce_; }
-    std::vector<Eigen::Vector3d>& externalTorque() { return externalTorque_; }
+    // (clamped in position and orientation), for tests and later modules. The load arrays exist only once
+    // asked for (a scene without external loads keeps none: 48 bytes per sphere).
+    std::vector<Eigen::Vector3d>& externalForce();
+    std::vector<Eigen::Vector3d>& externalTorque();
     std::vector<unsigned char>& fixedSpheres() { return fixed_; }
 
     // Fibers entering and leaving (issue 6: inflow at the inlet, removal at the outlet). A new fiber of
@@ -158,6 +159,9 @@ public:
     // The contact lists take in the spheres of fibers inserted since they were built (no rebuild; the
     // next step does it otherwise). After a batch of insertions, before a checkpoint.
     void listInsertedSpheres();
+    // Frees scratch that only a neighbour-list build uses (the next build allocates it again): before output
+    // copies the state (frames), so that those copies do not add to the run's peak memory.
+    void releaseScratch();
     void removeFibers(const std::vector<int>& fibers);
     // Puts the fibers in Morton order of their centroids (ParticleStore spatialOrder), carrying every
     // per-sphere and per-fiber state and the contact histories over; the lists are rebuilt by the next step.
@@ -231,6 +235,12 @@ private:
     void stepElasticExplicit(bool inertial);
     // Elastic fibers with the euler or exponential scheme (stepElasticExplicit).
     bool explicitElastic() const;
+    // Elastic fibers with the implicitEuler or bdf2 scheme (stepElasticImplicit): the only ones that keep the
+    // previous step's increments and a cached factorisation per fiber.
+    bool implicitElastic() const;
+    // Whether the integrators read the per-sphere loads loadF_, loadT_: external loads were set, or a penalty
+    // law's contact loads (a constraint law solves its loads with the motion).
+    bool summedLoads() const;
     void stepElasticImplicit();
     // Newton iterations used, or -1 if the iteration failed (the fiber's state is then untouched).
     int solveImplicitFiber(int fiber, double t0, double dt, double beta, bool bdf2);
@@ -243,9 +253,14 @@ private:
     void watchdog();
     void resizeSphereArrays(std::size_t firstNewFiber = 0);
     void cacheDragStep();
-    // Every per-sphere array of the engine, once (name, array, value of a new sphere): resizing, removal,
-    // checkpoints and their length checks iterate this list.
+    // Every per-sphere array of the engine, once (name, array, value of a new sphere, whether this scene uses
+    // it): resizing, removal, checkpoints and their length checks iterate this list. An array the scene does
+    // not use is kept empty.
     template <class Self, class Visit> static void sphereFields(Self& self, Visit&& visit);
+    // The load of sphere k that the integrators add (zero unless summedLoads()).
+    const Eigen::Vector3d& loadForce(std::size_t k) const { return loadF_.empty() ? noLoad : loadF_[k]; }
+    const Eigen::Vector3d& loadTorque(std::size_t k) const { return loadT_.empty() ? noLoad : loadT_[k]; }
+    static inline const Eigen::Vector3d noLoad = Eigen::Vector3d::Zero();
     [[noreturn]] void fail(int fiber, const std::string& term, const std::string& what) const;
 
     SceneParams scene_;
@@ -287,6 +302,7 @@ private:
         double away = 0.0;
     } runaway_;
     std::vector<Eigen::Vector3d> externalForce_, externalTorque_;
+    bool externalLoads_ = false; // externalForce() or externalTorque() was called, or a checkpoint held loads
     std::vector<unsigned char> fixed_;
     std::vector<int> hint_;                         // flow foam: per-sphere tet hint of the locator
     std::vector<unsigned char> outside_;            // flow foam: outside the mesh at the last sampling
@@ -315,25 +331,26 @@ private:
 template <class Self, class Visit> void Engine::sphereFields(Self& self, Visit&& visit)
 {
     const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-    visit("Sp", self.Sp_, 0.0);
-    visit("Cr", self.Cr_, 0.0);
-    visit("u", self.u_, zero);
-    visit("omegaF", self.omegaF_, zero);
-    visit("lastDx", self.lastDx_, zero);
-    visit("lastTheta", self.lastTheta_, zero);
-    visit("xStart", self.xStart_, zero);
-    visit("externalForce", self.externalForce_, zero);
-    visit("externalTorque", self.externalTorque_, zero);
-    visit("fixed", self.fixed_, static_cast<unsigned char>(0));
-    visit("hint", self.hint_, -1);
-    visit("outside", self.outside_, static_cast<unsigned char>(0));
-    visit("contactF", self.contactF_, zero);
-    visit("contactT", self.contactT_, zero);
-    visit("stepV", self.stepV_, zero);
-    visit("stepOmega", self.stepOmega_, zero);
-    visit("loadF", self.loadF_, zero);
-    visit("loadT", self.loadT_, zero);
-    visit("contactMass", self.contactMass_, 0.0);
+    const bool implicit = self.implicitElastic(), loads = self.summedLoads();
+    visit("Sp", self.Sp_, 0.0, true);
+    visit("Cr", self.Cr_, 0.0, true);
+    visit("u", self.u_, zero, true);
+    visit("omegaF", self.omegaF_, zero, true);
+    visit("lastDx", self.lastDx_, zero, implicit);
+    visit("lastTheta", self.lastTheta_, zero, implicit);
+    visit("xStart", self.xStart_, zero, true);
+    visit("externalForce", self.externalForce_, zero, self.externalLoads_);
+    visit("externalTorque", self.externalTorque_, zero, self.externalLoads_);
+    visit("fixed", self.fixed_, static_cast<unsigned char>(0), true);
+    visit("hint", self.hint_, -1, true);
+    visit("outside", self.outside_, static_cast<unsigned char>(0), true);
+    visit("contactF", self.contactF_, zero, true);
+    visit("contactT", self.contactT_, zero, true);
+    visit("stepV", self.stepV_, zero, true);
+    visit("stepOmega", self.stepOmega_, zero, true);
+    visit("loadF", self.loadF_, zero, loads);
+    visit("loadT", self.loadT_, zero, loads);
+    visit("contactMass", self.contactMass_, 0.0, true);
 }
 
 } // namespace fnz::dem

@@ -108,7 +108,7 @@ template <class Self, class IO> void Engine::stateFields(Self& self, const IO& i
     io("wall/tangentialImpulse", self.wallTally_.tangentialImpulse);
     io("wall/wear", self.wallTally_.wear);
     io("wall/contactTime", self.wallTally_.contactTime);
-    sphereFields(self, [&](const char* name, auto& v, const auto&) { io(name, v); });
+    sphereFields(self, [&](const char* name, auto& v, const auto&, bool) { io(name, v); });
 }
 
 void Engine::saveState(StateWriter& out) const
@@ -125,6 +125,11 @@ void Engine::saveState(StateWriter& out) const
     std::vector<double> betaDt, builtSp, builtCr;
     std::vector<Eigen::Vector3d> builtX;
     std::vector<Eigen::Matrix3d> builtR;
+    if (!implicitElastic()) {
+        // No caches: every fiber's "not valid" (the layout every scheme reads back).
+        valid.assign(store_.fibers.size(), 0);
+        betaDt.assign(store_.fibers.size(), 0.0);
+    }
     for (const auto& cache : work_->implicit) {
         valid.push_back(cache->valid ? 1 : 0);
         betaDt.push_back(cache->betaDt);
@@ -157,6 +162,12 @@ void Engine::loadState(const StateReader& in)
         in.fail("the checkpoint and the scene disagree on physics/contacts and physics/walls");
     const std::vector<long> wallFaces = wallTally_.face;
     stateFields(*this, StateLoader(in, "engine/"));
+    // External loads exist if the checkpoint holds any (checkpoints before 2026-12-22 hold zeros for every
+    // scene); arrays this scene does not use are dropped after the checks (resizeSphereArrays below).
+    const auto anyLoad = [](const std::vector<Eigen::Vector3d>& v) {
+        return std::any_of(v.begin(), v.end(), [](const Eigen::Vector3d& a) { return !a.isZero(0.0); });
+    };
+    externalLoads_ = anyLoad(externalForce_) || anyLoad(externalTorque_);
     // Checkpoints from before spatial sorting: never sorted (the first step continued sorts).
     lastSortStep_ = -1;
     if (in.has("engine/lastSortStep")) in.getValue("engine/lastSortStep", lastSortStep_);
@@ -182,7 +193,10 @@ void Engine::loadState(const StateReader& in)
             if (size != n) in.fail(what + " arrays of different lengths");
     };
     std::vector<std::size_t> perSphere = lengthsOf(sp);
-    sphereFields(*this, [&](const char*, const auto& v, const auto&) { perSphere.push_back(v.size()); });
+    sphereFields(*this, [&](const char*, const auto& v, const auto&, bool used) {
+        // An array the scene does not use may be absent (empty) or held for every sphere (older checkpoints).
+        if (used || !v.empty()) perSphere.push_back(v.size());
+    });
     sameLength(perSphere, ns, "per-sphere");
     sameLength(lengthsOf(f), nf, "per-fiber");
     sameLength(lengthsOf(b), nb, "per-bond");
@@ -224,7 +238,7 @@ void Engine::loadState(const StateReader& in)
         }
     };
     SphereArrays::fields(sp, [&](const char* name, const auto& v) { finiteValues(name, v, "sphere"); });
-    sphereFields(*this, [&](const char* name, const auto& v, const auto&) { finiteValues(name, v, "sphere"); });
+    sphereFields(*this, [&](const char* name, const auto& v, const auto&, bool) { finiteValues(name, v, "sphere"); });
     FiberArrays::fields(f, [&](const char* name, const auto& v) { finiteValues(name, v, "fiber"); });
     const double far = farSphereDiameters * 2.0 * template_.radius;
     for (std::size_t k = 0; k < ns; ++k) {
@@ -255,7 +269,7 @@ void Engine::loadState(const StateReader& in)
     work_->implicit.clear();
     std::size_t at = 0;
     resizeSphereArrays();
-    for (std::size_t n = 0; n < nf; ++n) {
+    for (std::size_t n = 0; n < nf && implicitElastic(); ++n) {
         work_->implicit.push_back(std::make_unique<Workspace::Implicit>());
         Workspace::Implicit& cache = *work_->implicit.back();
         cache.betaDt = betaDt[n];

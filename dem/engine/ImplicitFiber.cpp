@@ -113,8 +113,6 @@ int Engine::solveImplicitFiber(int n, double t0, double dt, double beta, bool bd
     const FiberArrays& f = store_.fibers;
     Workspace::Scratch& w = work_->local();
     Workspace::Implicit& cache = *work_->implicit[n];
-    const std::vector<Vector3d>& extF = loadF_;
-    const std::vector<Vector3d>& extT = loadT_;
     const int first = f.firstSphere[n], count = f.sphereCount[n], dofs = 6 * count;
     const double tEnd = t0 + dt, betaDt = beta * dt;
     w.residual.resize(dofs);
@@ -154,9 +152,9 @@ int Engine::solveImplicitFiber(int n, double t0, double dt, double beta, bool bd
                 continue;
             }
             w.residual.segment<3>(6 * k) =
-                Sp_[g] * (w.dx[k] - w.hx[k]) - betaDt * (Sp_[g] * w.u[k] + w.F[k] + extF[g]);
+                Sp_[g] * (w.dx[k] - w.hx[k]) - betaDt * (Sp_[g] * w.u[k] + w.F[k] + loadForce(g));
             w.residual.segment<3>(6 * k + 3) =
-                Cr_[g] * (w.th[k] - w.hth[k]) - betaDt * (Cr_[g] * w.w[k] + w.T[k] + extT[g]);
+                Cr_[g] * (w.th[k] - w.hth[k]) - betaDt * (Cr_[g] * w.w[k] + w.T[k] + loadTorque(g));
         }
         if (!w.residual.allFinite()) return -1;
         if (!cache.valid || cache.betaDt != betaDt || sinceBuild >= jacobianReuseIterations) {

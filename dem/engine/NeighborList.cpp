@@ -170,6 +170,14 @@ void NeighborList::build(std::span<const Vector3d> x, std::span<const double> ra
     index(n);
 }
 
+void NeighborList::releaseScratch()
+{
+    releasedScratch_ = std::max(releasedScratch_, scratchBytes());
+    for (auto* v : {&cellOf_, &cellStart_, &cellSpheres_, &cellFiber_, &cellRing_}) std::vector<int>().swap(*v);
+    std::vector<Vector3d>().swap(cellX_);
+    std::vector<double>().swap(cellRadius_);
+}
+
 void NeighborList::index(std::size_t n)
 {
     // Incidence: the pairs of each sphere, in pair order.

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <span>
@@ -63,12 +64,15 @@ public:
     bool periodic() const { return domain_.periodic; } // pairs carry their lattice vectors
     double skin() const { return skin_; }
     long builds() const { return builds_; }
-    // Bytes of the pairs, their incidence and the cell-list scratch.
+    // Bytes of the pairs, their incidence and the cell-list scratch (while released: the most it held).
     std::size_t memoryBytes() const
     {
-        return capacityBytes(pairs_.i, pairs_.j, pairs_.shift, pairs_.incidentStart, pairs_.incident, cellOf_, cellStart_,
-                             cellSpheres_, cellX_, cellRadius_, cellFiber_, cellRing_);
+        return capacityBytes(pairs_.i, pairs_.j, pairs_.shift, pairs_.incidentStart, pairs_.incident) +
+               std::max(scratchBytes(), releasedScratch_);
     }
+    // Frees the cell-list scratch (~120 B per sphere; the next build allocates it again): for the owner to call
+    // before it makes copies of the state for output, so that they do not add to the run's peak memory.
+    void releaseScratch();
     // Checkpoints: the pairs of the last build (Engine::saveState).
     void saveState(StateWriter& out) const;
     void loadState(const StateReader& in);
@@ -92,11 +96,16 @@ private:
     double skin_ = 0.0;
     PairList pairs_;
     long builds_ = 0;
-    // Cell-list scratch, kept between builds.
+    // Cell-list scratch, kept between builds (unless released).
     std::vector<int> cellOf_, cellStart_, cellSpheres_;
     std::vector<Eigen::Vector3d> cellX_; // positions, radii and fibers in cell order
     std::vector<double> cellRadius_;
     std::vector<int> cellFiber_, cellRing_;
+    std::size_t releasedScratch_ = 0; // the most bytes the scratch held when released
+    std::size_t scratchBytes() const
+    {
+        return capacityBytes(cellOf_, cellStart_, cellSpheres_, cellX_, cellRadius_, cellFiber_, cellRing_);
+    }
     int selfGap_ = 0;
 };
 

@@ -2,10 +2,10 @@
 
 #include "InputError.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <fcntl.h>
-#include <fstream>
-#include <iterator>
 #include <unistd.h>
 
 namespace fnz::dem {
@@ -22,6 +22,7 @@ template <class T> void append(std::string& out, T v) { out.append(reinterpret_c
 
 constexpr std::uint64_t checksumStart = 0xcbf29ce484222325ull;
 constexpr std::size_t writeBuffer = std::size_t(1) << 20; // bytes buffered before a write
+constexpr std::size_t readChunk = std::size_t(1) << 20;   // bytes read at a time for the checksum
 
 // FNV-1a continued over more bytes.
 std::uint64_t checksumMore(std::uint64_t h, const char* data, std::size_t n)
@@ -151,34 +152,83 @@ void StateWriter::save(const fs::path& file) const
 
 StateReader::StateReader(const fs::path& file) : file_(file)
 {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) fail("cannot open the checkpoint");
-    data_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) fail("cannot open the checkpoint");
+    const off_t end = ::lseek(fd_, 0, SEEK_END);
+    if (end < 0) {
+        ::close(fd_);
+        fd_ = -1;
+        fail("cannot read the checkpoint's size");
+    }
+    size_ = static_cast<std::size_t>(end);
+    try {
+        parse();
+    } catch (...) {
+        ::close(fd_);
+        fd_ = -1;
+        throw;
+    }
+}
+
+StateReader::StateReader(const fs::path& file, std::string bytes) : file_(file), size_(bytes.size()), data_(std::move(bytes))
+{
     parse();
 }
 
-StateReader::StateReader(const fs::path& file, std::string bytes) : file_(file), data_(std::move(bytes)) { parse(); }
+StateReader::~StateReader()
+{
+    if (fd_ >= 0) ::close(fd_);
+}
+
+void StateReader::read(std::size_t offset, std::size_t size, void* to) const
+{
+    if (offset > size_ || size > size_ - offset) fail("read past the end of the checkpoint");
+    if (fd_ < 0) {
+        if (size > 0) std::memcpy(to, data_.data() + offset, size);
+        return;
+    }
+    char* out = static_cast<char*>(to);
+    while (size > 0) {
+        const ssize_t n = ::pread(fd_, out, size, static_cast<off_t>(offset));
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) fail("cannot read the checkpoint (changed or removed while it was read?)");
+        out += n;
+        offset += static_cast<std::size_t>(n);
+        size -= static_cast<std::size_t>(n);
+    }
+}
 
 void StateReader::parse()
 {
     const std::size_t hashSize = sizeof(std::uint64_t);
-    if (data_.size() < sizeof magic + hashSize || data_.compare(0, sizeof magic, magic, sizeof magic) != 0)
-        fail("not a fiberDEM checkpoint (or truncated before its header)");
+    char head[sizeof magic];
+    if (size_ < sizeof magic + hashSize) fail("not a fiberDEM checkpoint (or truncated before its header)");
+    read(0, sizeof magic, head);
+    if (std::memcmp(head, magic, sizeof magic) != 0) fail("not a fiberDEM checkpoint (or truncated before its header)");
     std::uint64_t stored = 0;
-    std::memcpy(&stored, data_.data() + data_.size() - hashSize, hashSize);
-    const std::size_t end = data_.size() - hashSize;
-    if (checkpointChecksum(data_.data(), end) != stored) fail("checksum mismatch: the checkpoint is truncated or corrupt");
+    const std::size_t end = size_ - hashSize;
+    read(end, hashSize, &stored);
+    // The checksum over everything before it, a chunk at a time.
+    std::uint64_t hash = checksumStart;
+    std::string chunk(std::min(end, readChunk), '\0');
+    for (std::size_t at = 0; at < end; at += chunk.size()) {
+        const std::size_t n = std::min(chunk.size(), end - at);
+        read(at, n, chunk.data());
+        hash = checksumMore(hash, chunk.data(), n);
+    }
+    if (hash != stored) fail("checksum mismatch: the checkpoint is truncated or corrupt");
     std::size_t at = sizeof magic;
     auto take = [&](auto& v) {
         if (at + sizeof v > end) fail("truncated block header");
-        std::memcpy(&v, data_.data() + at, sizeof v);
+        read(at, sizeof v, &v);
         at += sizeof v;
     };
     while (at < end) {
         std::uint32_t length = 0;
         take(length);
-        if (at + length > end) fail("truncated block name");
-        const std::string name = data_.substr(at, length);
+        if (length > end - at) fail("truncated block name");
+        std::string name(length, '\0');
+        read(at, length, name.data());
         at += length;
         std::uint64_t elementSize = 0, count = 0;
         take(elementSize);
@@ -204,7 +254,9 @@ const StateReader::Block& StateReader::find(const std::string& name, std::size_t
 std::string StateReader::text(const std::string& name) const
 {
     const Block& b = find(name, 1);
-    return data_.substr(b.offset, b.count);
+    std::string out(b.count, '\0');
+    read(b.offset, b.count, out.data());
+    return out;
 }
 
 } // namespace fnz::dem

@@ -82,10 +82,15 @@ std::uint64_t checkpointChecksum(const char* data, std::size_t size);
 
 class StateReader {
 public:
-    // Throws fnz::InputError naming the file if it is missing, not a checkpoint, truncated or corrupt.
+    // Throws fnz::InputError naming the file if it is missing, not a checkpoint, truncated or corrupt. The
+    // file is checked whole (checksum) but not held in memory: each entry is read from it when asked for, so
+    // loading a checkpoint of a million spheres (~0.6 GB) costs no more than the arrays it fills.
     explicit StateReader(const std::filesystem::path& file);
     // The same for the bytes of a checkpoint already in memory (`file` names them in messages).
     StateReader(const std::filesystem::path& file, std::string bytes);
+    ~StateReader();
+    StateReader(const StateReader&) = delete;
+    StateReader& operator=(const StateReader&) = delete;
 
     bool has(const std::string& name) const { return blocks_.count(name) > 0; }
     template <class T> void get(const std::string& name, std::vector<T>& v) const
@@ -93,7 +98,7 @@ public:
         static_assert(storedAsBytes<T>);
         const Block& b = find(name, sizeof(T));
         v.resize(b.count);
-        if (b.count > 0) std::memcpy(static_cast<void*>(v.data()), data_.data() + b.offset, b.count * sizeof(T));
+        if (b.count > 0) read(b.offset, b.count * sizeof(T), static_cast<void*>(v.data()));
     }
     template <class T> void getValue(const std::string& name, T& v) const
     {
@@ -103,11 +108,11 @@ public:
         if constexpr (std::is_same_v<T, bool>) {
             // A bool's byte other than 0 or 1 is no bool (reading it as one is undefined).
             unsigned char byte = 0;
-            std::memcpy(&byte, data_.data() + b.offset, 1);
+            read(b.offset, 1, &byte);
             if (byte > 1) fail("entry '" + name + "' holds the byte " + std::to_string(byte) + ", expected 0 or 1 (a flag)");
             v = byte == 1;
         } else {
-            std::memcpy(static_cast<void*>(&v), data_.data() + b.offset, sizeof(T));
+            read(b.offset, sizeof(T), static_cast<void*>(&v));
         }
     }
     std::string text(const std::string& name) const;
@@ -120,7 +125,11 @@ private:
     };
     const Block& find(const std::string& name, std::size_t elementSize) const;
     void parse();
+    // Copies `size` bytes at `offset` of the checkpoint (the file, or data_) to `to`; fails if they cannot be read.
+    void read(std::size_t offset, std::size_t size, void* to) const;
     std::filesystem::path file_;
+    int fd_ = -1;           // the file (-1: the bytes are in data_)
+    std::size_t size_ = 0;  // bytes of the checkpoint
     std::string data_;
     std::map<std::string, Block> blocks_;
 };

@@ -61,7 +61,7 @@ namespace {
 // Publishes the frame file at `path`: root attributes format, formatVersion, time, step; groups sphere, fiber, bond.
 void publishFrameFile(const fs::path& path, const FiberFrame& fr, std::size_t index, XdmfFrame& info)
 {
-    h5::Handle h5 = h5::createMemoryFile("frame " + std::to_string(index));
+    const h5::Handle h5 = h5::createMemoryFile("frame " + std::to_string(index));
     const hid_t root = h5.id();
     h5::setStringAttribute(root, "format", fiberFrameFormat);
     h5::setLongAttribute(root, "formatVersion", fiberFileVersion);
@@ -77,6 +77,10 @@ void publishFrameFile(const fs::path& path, const FiberFrame& fr, std::size_t in
     // Fiber axes for ParaView: ring centroids, one XDMF Mixed polyline (type 2, node count, ids) per fiber.
     std::vector<Eigen::Vector3d> axis;
     std::vector<long> topology;
+    std::size_t allRings = 0;
+    for (std::size_t f = 0; f < nf; ++f) allRings += static_cast<std::size_t>(fr.sphereCount[f] / fr.spheresPerRing[f]);
+    axis.reserve(allRings); // sized up front (doubling would leave up to half unused)
+    topology.reserve(allRings + 2 * nf);
     for (std::size_t f = 0; f < nf; ++f) {
         const long m = fr.spheresPerRing[f], rings = fr.sphereCount[f] / m;
         topology.insert(topology.end(), {2, rings});
@@ -133,9 +137,7 @@ void publishFrameFile(const fs::path& path, const FiberFrame& fr, std::size_t in
     }
     info = {frameFileName(index), fr.time, ns, nf, axis.size(), topology.size(), !fr.sphereContactForce.empty(),
             !fr.contacts.empty()};
-    const std::string bytes = h5::memoryFileBytes(root);
-    h5 = h5::Handle(); // frees HDF5's copy before the write
-    publishFile(path, bytes);
+    publishFile(path, h5::memoryFileView(root)); // from HDF5's own buffer: no second copy of the frame
 }
 
 // The index: format attributes, the run's string attributes, frameCount and the frame files' name pattern;

@@ -44,6 +44,22 @@ std::string memoryFileBytes(hid_t file)
     return bytes;
 }
 
+std::string_view memoryFileView(hid_t file)
+{
+    // After a flush the core driver's buffer holds the whole file, at least up to its end of allocation, which
+    // is the image's length (H5Fget_file_image without a buffer); H5Fget_vfd_handle of a core file gives the
+    // address of the buffer's pointer.
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5 cannot flush the in-memory file");
+    const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+    if (size < 0) throw std::runtime_error("HDF5 cannot give the in-memory file's size");
+    void* handle = nullptr;
+    if (H5Fget_vfd_handle(file, H5P_DEFAULT, &handle) < 0 || handle == nullptr)
+        throw std::runtime_error("HDF5 cannot give the in-memory file's buffer");
+    const char* data = *static_cast<const char* const*>(handle);
+    if (data == nullptr && size > 0) throw std::runtime_error("HDF5 gave no buffer for the in-memory file");
+    return {data, static_cast<std::size_t>(size)};
+}
+
 Handle createGroup(hid_t parent, const std::string& name)
 {
     return Handle(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group '" + name + "'");

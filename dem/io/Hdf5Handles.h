@@ -6,6 +6,7 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace fnz::io::h5 {
@@ -31,9 +32,13 @@ private:
 void silenceErrorStack();
 
 // A file held in memory only (HDF5's core driver without backing store), to be published whole
-// (PublishedFile.h), and its bytes (H5Fget_file_image: a copy, so a frame briefly takes twice its size).
+// (PublishedFile.h), and its bytes: a copy (H5Fget_file_image), or a view of the driver's own buffer, valid
+// until the file is closed or written again (no copy: a frame of a million spheres is ~130 MB). The view
+// differs from the copy in the superblock's consistency flags only (the copy clears "open for writing"),
+// which HDF5 reads from version 3 superblocks alone; the files written here have version 0 superblocks.
 Handle createMemoryFile(const std::string& name);
 std::string memoryFileBytes(hid_t file);
+std::string_view memoryFileView(hid_t file);
 
 Handle createGroup(hid_t parent, const std::string& name);
 Handle openGroup(hid_t parent, const std::string& name);

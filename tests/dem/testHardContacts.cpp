@@ -111,6 +111,37 @@ TEST_CASE("hard contacts: a fiber pushed into a wall comes to rest on it with th
     CHECK(e.contactStats().wallContacts == 5);
 }
 
+TEST_CASE("hard contacts: external loads exist only once set, and a checkpoint carries them", "[dem][hard][walls][restart]")
+{
+    // A scene without external loads keeps no arrays for them (nor the summed loads, which a constraint law
+    // does not read): four Vector3d arrays fewer. Set, they push the chain onto the wall; a run continued from a
+    // checkpoint keeps pushing without being told again: the wall carries the push, 5 F, at the end.
+    const double F = 1e-4;
+    const std::string scene = wallScene(1e-6, 1.0, "endTime 0.2; writeInterval 0.2; deltaT auto;");
+    dem::Engine plain(sceneFromText(scene)), pushed(sceneFromText(scene));
+    const std::size_t before = pushed.memoryUse().engine;
+    for (auto& f : pushed.externalForce()) f = Vector3d(0, 0, -F);
+    const std::size_t spheres = pushed.store().spheres.size(), vectors = 4 * sizeof(Vector3d) * spheres;
+    INFO("engine arrays without loads " << plain.memoryUse().engine << " B, with " << pushed.memoryUse().engine << " B");
+    CHECK(plain.memoryUse().engine == before);
+    CHECK(pushed.memoryUse().engine - before >= vectors);
+    CHECK(pushed.memoryUse().engine - before <= vectors + 4 * sizeof(Vector3d) * 16); // growth room of 16
+    run(pushed, 5);
+    TempDir dir("dem-external-loads");
+    dem::StateWriter state;
+    pushed.saveState(state);
+    state.save(dir / "checkpoint");
+    dem::Engine resumed(sceneFromText(scene));
+    resumed.loadState(dem::StateReader(dir / "checkpoint"));
+    run(resumed, 15);
+    run(pushed, 15);
+    CHECK(resumed.fiberContactFields().wallForce[0] == Approx(5.0 * F).epsilon(1e-6));
+    CHECK(resumed.store().spheres.x == pushed.store().spheres.x);
+    // Without the loads the chain lifts off with the shear: no wall force.
+    run(plain, 20);
+    CHECK(plain.fiberContactFields().wallForce[0] == 0.0);
+}
+
 TEST_CASE("hard contacts: a spatial sort of a pressed stack carries the warm start over, reversed with its pairs",
           "[dem][hard][sort]")
 {

@@ -1,13 +1,17 @@
-// The run summary's memory line: Engine::memoryUse() against the heap the engine really allocates, and the
-// growth of the per-sphere arrays under inflow.
+// The run summary's memory line: Engine::memoryUse() against the heap the engine really allocates, the
+// growth of the per-sphere arrays under inflow, and a checkpoint read without holding it in memory.
 #include "DemTestSupport.h"
 #include "Engine.h"
+#include "StateArchive.h"
+#include "TestSupport.h"
 
 #include <catch2/catch.hpp>
 
 #include <malloc.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <random>
 #include <vector>
@@ -15,6 +19,8 @@
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
 using fnz::test::sceneFromText;
+using fnz::test::TempDir;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -108,4 +114,37 @@ TEST_CASE("remapArray moves the kept elements in place for removals and copies f
         CHECK(v == expected);
         if (!reorder && fits) CHECK(v.data() == before);
     }
+}
+
+TEST_CASE("a checkpoint is read entry by entry, not held in memory", "[dem][memory][restart]")
+{
+    // A 32 MB entry: opening the checkpoint (which checks its checksum over the whole file) takes a read
+    // buffer, not the file; the entry then arrives intact, and a flipped byte is still caught.
+    TempDir dir("dem-reader-memory");
+    const fs::path file = dir / "checkpoint";
+    std::vector<double> big(std::size_t(4) << 20);
+    for (std::size_t k = 0; k < big.size(); ++k) big[k] = static_cast<double>(k) * 0.25;
+    {
+        fnz::dem::StateWriter out(file);
+        out.put("big", big);
+        out.putValue("one", 7L);
+        out.commit();
+    }
+    const std::size_t before = heapInUse();
+    const fnz::dem::StateReader in(file);
+    const std::size_t opened = heapInUse() - before;
+    INFO("heap taken by an open reader of a " << fs::file_size(file) << " B checkpoint: " << opened << " B");
+    CHECK(opened < (std::size_t(4) << 20) / 2); // a 1 MB read buffer at most, freed again, and the index
+    std::vector<double> back;
+    in.get("big", back);
+    CHECK(back == big);
+    long one = 0;
+    in.getValue("one", one);
+    CHECK(one == 7);
+    {
+        std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp(static_cast<std::streamoff>(fs::file_size(file) / 2));
+        f.put('\x5a');
+    }
+    CHECK_THROWS_WITH(fnz::dem::StateReader(file), Catch::Contains("checksum mismatch") && Catch::Contains(file.string()));
 }

@@ -5,6 +5,7 @@
 #include "CaseRunner.h"
 #include "DemTestSupport.h"
 #include "FiberFile.h"
+#include "Hdf5Handles.h"
 #include "InputError.h"
 #include "PublishedFile.h"
 #include "TestSupport.h"
@@ -125,6 +126,33 @@ TEST_CASE("the index lists only published frames; a restart keeps the frame file
     fnz::io::FiberFileWriter fresh(h5, {});
     CHECK(filesIn(dir / "dem/frames").empty());
     CHECK(fnz::io::FiberFileReader(h5).frameCount() == 0);
+}
+
+TEST_CASE("an in-memory HDF5 file is published from HDF5's own buffer, byte for byte its file image",
+          "[dem][output][layout]")
+{
+    // The view of the core driver's buffer (no copy) against the image HDF5 copies out (H5Fget_file_image),
+    // for a file past several of the driver's 1 MB increments; and the published file reads back. The two
+    // differ in one field only: the copy clears the superblock's file consistency flags (bytes 20-23 of a
+    // version 0 superblock), which the live buffer keeps at "open for writing"; HDF5 reads those flags from
+    // version 3 superblocks only, and the frames' superblock is version 0.
+    namespace h5 = fnz::io::h5;
+    TempDir dir("fiber-memory-view");
+    std::vector<double> values(700000);
+    for (std::size_t k = 0; k < values.size(); ++k) values[k] = 0.5 * static_cast<double>(k);
+    const h5::Handle file = h5::createMemoryFile("view test");
+    h5::writeDoubles(file.id(), "values", values.data(), values.size() / 2, 2);
+    const std::string copy = h5::memoryFileBytes(file.id());
+    const std::string_view view = h5::memoryFileView(file.id());
+    REQUIRE(copy.size() > (std::size_t(5) << 20));
+    CHECK(view.size() == copy.size());
+    CHECK(view.substr(0, 8) == std::string_view("\x89HDF\r\n\x1a\n", 8));
+    CHECK(view[8] == 0); // superblock version 0
+    CHECK(view.substr(0, 20) == std::string_view(copy).substr(0, 20));
+    CHECK(view.substr(24) == std::string_view(copy).substr(24));
+    fnz::io::publishFile(dir / "view.h5", view);
+    const h5::Handle back(H5Fopen((dir / "view.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "view.h5");
+    CHECK(h5::readDoubles(back.id(), "values", 2) == values);
 }
 
 TEST_CASE("files are published whole: replaced in one piece, no temporary left", "[dem][output][layout]")

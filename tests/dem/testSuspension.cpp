@@ -105,6 +105,16 @@ TEST_CASE("the neighbour list finds every pair within the cutoff, with its perio
             for (int e = p.incidentStart[s]; e < p.incidentStart[s + 1]; ++e)
                 CHECK((p.i[p.incident[e]] == int(s) || p.j[p.incident[e]] == int(s)));
         CHECK(p.incident.size() == 2 * p.size());
+        // The cell scratch freed (before output) and built again: the same pairs from fresh scratch, and the
+        // memory count keeps the scratch a build needs.
+        const std::vector<int> pi = p.i, pj = p.j;
+        const std::size_t counted = list.memoryBytes();
+        list.releaseScratch();
+        CHECK(list.memoryBytes() == counted);
+        for (Vector3d& xk : x) xk.x() += 1e-9; // moved a little: a rebuild from new positions
+        list.build(x, radius, fiber);
+        CHECK(list.pairs().i == pi);
+        CHECK(list.pairs().j == pj);
     }
 }
 
