@@ -162,7 +162,7 @@ void Engine::loadState(const StateReader& in)
         in.fail("the checkpoint and the scene disagree on physics/contacts and physics/walls");
     const std::vector<long> wallFaces = wallTally_.face;
     stateFields(*this, StateLoader(in, "engine/"));
-    // External loads exist if the checkpoint holds any (checkpoints before 2026-12-22 hold zeros for every
+    // External loads exist if the checkpoint holds any (checkpoints from before main bd46af6 hold zeros for every
     // scene); arrays this scene does not use are dropped after the checks (resizeSphereArrays below).
     const auto anyLoad = [](const std::vector<Eigen::Vector3d>& v) {
         return std::any_of(v.begin(), v.end(), [](const Eigen::Vector3d& a) { return !a.isZero(0.0); });
