@@ -40,7 +40,9 @@ TEST_CASE("the checkpoint harness's seeds load and step", "[fuzz]")
 {
     // Seeds of another checkpoint layout would be refused at once and leave the harness fuzzing only
     // the refusal (regenerate them with makeCheckpointSeed when the layout changes on purpose).
-    for (const char* name : {"seed-step0", "seed-step5"}) {
+    // seed-step5-all-arrays is seed-step5 as main 1bb6dcd wrote it, with every per-sphere array of the engine
+    // held whether the scene uses it or not: older checkpoints still load and step.
+    for (const char* name : {"seed-step0", "seed-step5", "seed-step5-all-arrays"}) {
         INFO(name);
         const std::string bytes = fnz::test::readText(fnz::test::sourceDir() / "tests/fuzz/corpus/checkpoint" / name);
         int steps = -1;
