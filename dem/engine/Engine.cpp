@@ -153,7 +153,7 @@ void Engine::resizeSphereArrays(std::size_t firstNewFiber)
     const std::size_t n = store_.spheres.size();
     sphereFields(*this, [&](const char*, auto& v, const auto& fill, bool used) {
         if (used) growTo(v, n, fill);
-        else std::decay_t<decltype(v)>().swap(v); // kept empty, its memory released
+        else releaseArrays(v); // kept empty, its memory released
     });
     const FiberArrays& f = store_.fibers;
     std::size_t largest = firstNewFiber > 0 && !work_->scratch.empty() ? work_->scratch.front().r.size() : 0;
@@ -801,7 +801,7 @@ Vector6d Engine::externalLoad(int first, int count, const std::vector<Vector3d>&
     const std::vector<Vector3d>& F = loadF_;
     const std::vector<Vector3d>& T = loadT_;
     Vector6d load = Vector6d::Zero();
-    if (!summedLoads()) return load;
+    if (F.empty()) return load; // no loads in this scene (summedLoads()), as loadForce() reads it
     for (int k = 0; k < count; ++k) {
         load.head<3>() += F[first + k];
         load.tail<3>() += r[k].cross(F[first + k]) + T[first + k];

@@ -12,6 +12,9 @@ template <class... V> std::size_t capacityBytes(const V&... v)
     return (std::size_t{0} + ... + (v.capacity() * sizeof(typename V::value_type)));
 }
 
+// Empties the vectors and gives their memory back (clear() keeps the capacity).
+template <class... V> void releaseArrays(V&... v) { (V().swap(v), ...); }
+
 // The DEM's arrays by owner, bytes.
 struct MemoryUse {
     std::size_t store = 0;      // ParticleStore: spheres, fibers, bonds

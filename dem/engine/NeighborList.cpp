@@ -173,9 +173,7 @@ void NeighborList::build(std::span<const Vector3d> x, std::span<const double> ra
 void NeighborList::releaseScratch()
 {
     releasedScratch_ = std::max(releasedScratch_, scratchBytes());
-    for (auto* v : {&cellOf_, &cellStart_, &cellSpheres_, &cellFiber_, &cellRing_}) std::vector<int>().swap(*v);
-    std::vector<Vector3d>().swap(cellX_);
-    std::vector<double>().swap(cellRadius_);
+    releaseArrays(cellOf_, cellStart_, cellSpheres_, cellX_, cellRadius_, cellFiber_, cellRing_);
 }
 
 void NeighborList::index(std::size_t n)

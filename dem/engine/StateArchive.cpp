@@ -154,14 +154,10 @@ StateReader::StateReader(const fs::path& file) : file_(file)
 {
     fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0) fail("cannot open the checkpoint");
-    const off_t end = ::lseek(fd_, 0, SEEK_END);
-    if (end < 0) {
-        ::close(fd_);
-        fd_ = -1;
-        fail("cannot read the checkpoint's size");
-    }
-    size_ = static_cast<std::size_t>(end);
     try {
+        const off_t end = ::lseek(fd_, 0, SEEK_END);
+        if (end < 0) fail("cannot read the checkpoint's size");
+        size_ = static_cast<std::size_t>(end);
         parse();
     } catch (...) {
         ::close(fd_);
