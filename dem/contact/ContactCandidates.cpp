@@ -164,25 +164,29 @@ bool ContactCandidates::staleAfter(std::span<const Vector3d> x, std::span<const 
         const double budget = wallQueryD_[k] - radius_[k] - 0.5 * skin_;
         return budget <= 0.0 || (at(k) - wallQueryX_[k]).squaredNorm() >= budget * budget;
     };
-    if (mesh) {
-        const double nearWall = parallelMax(x.size(), serialSpheres, 0.0, [&](std::size_t k) {
-            if (nearMesh_[k] || !budgetSpent(k)) return 0.0;
-            double distance = 0.0;
-            meshWallPlane(at(k), distance);
-            wallQueryX_[k] = at(k);
-            wallQueryD_[k] = std::max(distance, 0.0);
-            return distance - radius_[k] < skin_ ? 1.0 : 0.0;
+    // In one pass over the spheres: whether one came near the mesh wall, and the largest squared non-affine
+    // displacement.
+    const auto [nearWall, e2] = parallelPick(
+        x.size(), serialSpheres, std::pair{false, 0.0},
+        [&](std::size_t k) {
+            bool near = false;
+            if (mesh && !nearMesh_[k] && budgetSpent(k)) {
+                double distance = 0.0;
+                meshWallPlane(at(k), distance);
+                wallQueryX_[k] = at(k);
+                wallQueryD_[k] = std::max(distance, 0.0);
+                near = distance - radius_[k] < skin_;
+            }
+            const Vector3d affine = moving && !flowMove.empty() ? Vector3d(affine_[k] + flowMove[k]) : affine_[k];
+            return std::pair{near, (at(k) - xBuild_[k] - affine).squaredNorm()};
+        },
+        [](const std::pair<bool, double>& a, const std::pair<bool, double>& b) {
+            return std::pair{a.first || b.first, std::max(a.second, b.second)};
         });
-        if (nearWall > 0.0) {
-            staleCause_ = StaleCause::meshWall;
-            return true;
-        }
+    if (nearWall) {
+        staleCause_ = StaleCause::meshWall;
+        return true;
     }
-    // The largest squared non-affine displacement.
-    const double e2 = parallelMax(x.size(), serialSpheres, 0.0, [&](std::size_t k) {
-        const Vector3d affine = moving && !flowMove.empty() ? Vector3d(affine_[k] + flowMove[k]) : affine_[k];
-        return (at(k) - xBuild_[k] - affine).squaredNorm();
-    });
     const double e = std::sqrt(e2), g = strain_ + step.gradient, h = shrink_ + step.shrink;
     if (!moving) largestMotion_ = std::max(largestMotion_, e);
     const double eStar = std::max(largestMotion_, e);

@@ -508,30 +508,32 @@ void Engine::wrapPeriodic()
     });
 }
 
+RigidResistance Engine::currentResistance(std::size_t n, Vector6d& load)
+{
+    // The drag resistance of the fiber at its pose, from the flow sampled at its spheres (u_, omegaF_), and the
+    // loads on it (loadF_, loadT_) about its centroid.
+    const SphereArrays& s = store_.spheres;
+    const FiberArrays& f = store_.fibers;
+    Workspace::Scratch& w = work_->local();
+    const int first = f.firstSphere[n], count = f.sphereCount[n];
+    for (int k = 0; k < count; ++k) w.r[k] = s.x[first + k] - f.centroid[n];
+    load = externalLoad(first, count, w.r);
+    return rigidResistance(std::span<const Vector3d>(w.r.data(), count), std::span<const Vector3d>(&u_[first], count),
+                           std::span<const Vector3d>(&omegaF_[first], count), std::span(&Sp_[first], count),
+                           std::span(&Cr_[first], count));
+}
+
 void Engine::fiberMobility()
 {
-    // Per fiber: A (V, Omega) = b + external at the start of the step; mobility A^-1, free velocity.
-    const SphereArrays& s = store_.spheres;
+    // Per fiber: A (V, Omega) = b + loads at the start of the step; mobility A^-1, free velocity.
     const FiberArrays& f = store_.fibers;
     mobility_.resize(f.size());
     fiberVelocity_.resize(f.size());
     parallelFor(f.size(), serialFibers, [&](std::size_t n) {
-        Workspace::Scratch& w = work_->local();
-        const int first = f.firstSphere[n], count = f.sphereCount[n];
-        for (int k = 0; k < count; ++k) w.r[k] = s.x[first + k] - f.centroid[n];
-        const RigidResistance res =
-            rigidResistance(std::span<const Vector3d>(w.r.data(), count), std::span<const Vector3d>(&u_[first], count),
-                            std::span<const Vector3d>(&omegaF_[first], count), std::span(&Sp_[first], count),
-                            std::span(&Cr_[first], count));
-        Vector6d external = Vector6d::Zero();
-        for (int k = 0; k < count && externalLoads_; ++k) {
-            external.head<3>() += externalForce_[first + k];
-            external.tail<3>() += w.r[k].cross(externalForce_[first + k]) + externalTorque_[first + k];
-        }
-        const Eigen::LDLT<Matrix6d> A(res.A);
-        mobility_[n] = A.solve(Matrix6d::Identity());
-        mobility_[n] = 0.5 * (mobility_[n] + mobility_[n].transpose()).eval();
-        fiberVelocity_[n] = A.solve(res.b + external);
+        Vector6d load;
+        const RigidResistance res = currentResistance(n, load);
+        mobility_[n] = rigidMobility(res);
+        fiberVelocity_[n] = mobility_[n] * (res.b + load);
         if (!mobility_[n].allFinite() || !fiberVelocity_[n].allFinite())
             fail(static_cast<int>(n), "drag (rigid force/torque balance)", "non-finite mobility");
     });
@@ -564,13 +566,13 @@ bool Engine::constrainedMotion(double t0, double dt, bool last)
     endPose.resize(nf);
     work_->freeDisplacement.resize(nf);
     work_->freeRotation.resize(nf);
+    fiberMobility();
+    const std::vector<Vector6d> free = fiberVelocity_;
     parallelFor(nf, serialFibers, [&](std::size_t n) {
-        freePose[n] = rigidRungeKutta(n, t0, dt);
+        freePose[n] = rigidRungeKutta(n, t0, dt, free[n]);
         work_->freeDisplacement[n] = freePose[n].X - f.centroid[n];
         work_->freeRotation[n] = (freePose[n].q * f.attitude[n].conjugate()).toRotationMatrix();
     });
-    fiberMobility();
-    const std::vector<Vector6d> free = fiberVelocity_;
     FiberMobility bodies;
     bodies.centroid = f.centroid;
     bodies.mobility = mobility_;
@@ -809,15 +811,23 @@ Vector6d Engine::externalLoad(int first, int count, const std::vector<Vector3d>&
     return load;
 }
 
-RigidPose Engine::rigidRungeKutta(std::size_t n, double t0, double dt)
+RigidPose Engine::rigidRungeKutta(std::size_t n, double t0, double dt, const Vector6d& start)
 {
     // The scheme's Runge-Kutta step of the force/torque balance under drag and the loads loadF_, loadT_
-    // (frozen over the step), from the fiber's current pose.
+    // (frozen over the step), from the fiber's current pose, where its motion is `start` (the flow there is
+    // sampled already: the first stage samples nothing).
     const SphereArrays& s = store_.spheres;
     const FiberArrays& f = store_.fibers;
     Workspace::Scratch& w = work_->local();
     const int first = f.firstSphere[n], count = f.sphereCount[n];
     const std::span<const double> sp(&Sp_[first], count), cr(&Cr_[first], count);
+    // The rate of the pose (centroid, attitude) of a fiber moving with m = (V, Omega) at attitude q.
+    auto rate = [](const Vector6d& m, const Quaterniond& q) {
+        RigidState dy;
+        dy.X = m.head<3>();
+        dy.q = 0.5 * (Quaterniond(0.0, m[3], m[4], m[5]) * q).coeffs();
+        return dy;
+    };
     auto rhs = [&](const RigidState& y, double t) {
         const Quaterniond q = Quaterniond(y.q).normalized();
         const Matrix3d R = q.toRotationMatrix();
@@ -832,20 +842,16 @@ RigidPose Engine::rigidRungeKutta(std::size_t n, double t0, double dt)
             rigidResistance(std::span(w.r.data(), count), std::span(w.u.data(), count), std::span(w.w.data(), count), sp, cr),
             external);
         if (!m.allFinite()) fail(static_cast<int>(n), "drag (rigid force/torque balance)", "non-finite motion");
-        RigidState dy;
-        dy.X = m.head<3>();
-        const Quaterniond omega(0.0, m[3], m[4], m[5]);
-        dy.q = 0.5 * (omega * q).coeffs();
-        return dy;
+        return rate(m, q);
     };
     auto axpy = [](const RigidState& y, double h, const RigidState& k) { return RigidState{y.X + h * k.X, y.q + h * k.q}; };
     const RigidState y0{f.centroid[n], f.attitude[n].coeffs()};
+    const RigidState k1 = rate(start, f.attitude[n]);
     RigidState y1;
     switch (scene_.time.scheme) {
-    case TimeScheme::euler: y1 = axpy(y0, dt, rhs(y0, t0)); break;
-    case TimeScheme::midpoint: y1 = axpy(y0, dt, rhs(axpy(y0, 0.5 * dt, rhs(y0, t0)), t0 + 0.5 * dt)); break;
+    case TimeScheme::euler: y1 = axpy(y0, dt, k1); break;
+    case TimeScheme::midpoint: y1 = axpy(y0, dt, rhs(axpy(y0, 0.5 * dt, k1), t0 + 0.5 * dt)); break;
     default: {
-        const RigidState k1 = rhs(y0, t0);
         const RigidState k2 = rhs(axpy(y0, 0.5 * dt, k1), t0 + 0.5 * dt);
         const RigidState k3 = rhs(axpy(y0, 0.5 * dt, k2), t0 + 0.5 * dt);
         const RigidState k4 = rhs(axpy(y0, dt, k3), t0 + dt);
@@ -878,7 +884,12 @@ void Engine::placeRigidFiber(std::size_t n, const RigidPose& pose, double dt)
 void Engine::stepRigidRungeKutta()
 {
     const double dt = plan_.deltaT;
-    parallelFor(store_.fibers.size(), serialFibers, [&](std::size_t n) { placeRigidFiber(n, rigidRungeKutta(n, time_, dt), dt); });
+    parallelFor(store_.fibers.size(), serialFibers, [&](std::size_t n) {
+        Vector6d load;
+        const Vector6d start = inertialessMotion(currentResistance(n, load), load);
+        if (!start.allFinite()) fail(static_cast<int>(n), "drag (rigid force/torque balance)", "non-finite motion");
+        placeRigidFiber(n, rigidRungeKutta(n, time_, dt, start), dt);
+    });
 }
 
 void Engine::stepRigidInertial(bool midpoint)
@@ -942,20 +953,13 @@ void Engine::updateVelocities()
     sampleFlow(scene_.flow, time_, s.x, u_, omegaF_, hint_);
     if (step_ == 0) dragCoefficients();
     parallelFor(f.size(), serialFibers, [&](std::size_t n) {
-        Workspace::Scratch& w = work_->local();
-        const int first = f.firstSphere[n], count = f.sphereCount[n];
-        for (int k = 0; k < count; ++k) w.r[k] = s.x[first + k] - f.centroid[n];
-        const Vector6d external = externalLoad(first, count, w.r);
-        const Vector6d m = inertialessMotion(
-            rigidResistance(std::span<const Vector3d>(w.r.data(), count), std::span<const Vector3d>(&u_[first], count),
-                            std::span<const Vector3d>(&omegaF_[first], count), std::span(&Sp_[first], count),
-                            std::span(&Cr_[first], count)),
-            external);
+        Vector6d load;
+        const Vector6d m = inertialessMotion(currentResistance(n, load), load);
         f.V[n] = m.head<3>();
         f.Omega[n] = m.tail<3>();
-        for (int k = 0; k < count; ++k) {
-            s.v[first + k] = f.V[n] + f.Omega[n].cross(w.r[k]);
-            s.omega[first + k] = f.Omega[n];
+        for (int k = f.firstSphere[n]; k < f.firstSphere[n] + f.sphereCount[n]; ++k) {
+            s.v[k] = f.V[n] + f.Omega[n].cross(s.x[k] - f.centroid[n]);
+            s.omega[k] = f.Omega[n];
         }
     });
 }

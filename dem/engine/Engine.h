@@ -220,9 +220,12 @@ private:
     // under drag and external loads, at the start of the step (for constraint contact laws).
     void fiberMobility();
     Vector6d externalLoad(int first, int count, const std::vector<Eigen::Vector3d>& r) const;
+    // A rigid fiber's drag resistance at its pose from the flow sampled at its spheres, and its loads.
+    RigidResistance currentResistance(std::size_t fiber, Vector6d& load);
     // Rigid inertialess fibers: a fiber's pose after the scheme's Runge-Kutta step under drag and loadF_,
-    // loadT_ (not applied), and the placing of a fiber and its spheres at a pose.
-    RigidPose rigidRungeKutta(std::size_t fiber, double t0, double dt);
+    // loadT_ (not applied) from its motion `start` at the current pose, and the placing of a fiber and its
+    // spheres at a pose.
+    RigidPose rigidRungeKutta(std::size_t fiber, double t0, double dt, const Vector6d& start);
     void placeRigidFiber(std::size_t fiber, const RigidPose& pose, double dt);
     void stepRigidRungeKutta();
     // Rigid inertialess fibers with constraint contacts: the scheme's free motion, corrected by the velocity

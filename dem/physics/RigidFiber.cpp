@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include <cmath>
 
@@ -53,6 +54,24 @@ RigidResistance rigidResistance(std::span<const Vector3d> r, std::span<const Vec
 Vector6d inertialessMotion(const RigidResistance& res, const Vector6d& external)
 {
     return res.A.ldlt().solve(res.b + external);
+}
+
+Matrix6d rigidMobility(const RigidResistance& res)
+{
+    // B = -[m]x (the top-right block), B^T its transpose (bottom-left): A^-1 = [[I/C + B P B^T / C^2, -B P / C],
+    // [-P B^T / C, P]] with P = (D - B^T B / C)^-1.
+    const double C = res.A(0, 0);
+    const Matrix3d B = res.A.topRightCorner<3, 3>();
+    const Matrix3d D = res.A.bottomRightCorner<3, 3>();
+    const Matrix3d P = (D - B.transpose() * B / C).inverse();
+    const Matrix3d BP = B * P;
+    Matrix6d M;
+    M.topLeftCorner<3, 3>() = Matrix3d::Identity() / C + BP * B.transpose() / (C * C);
+    M.topRightCorner<3, 3>() = -BP / C;
+    M.bottomLeftCorner<3, 3>() = -BP.transpose() / C;
+    M.bottomRightCorner<3, 3>() = 0.5 * (P + P.transpose());
+    M.topLeftCorner<3, 3>() = (0.5 * (M.topLeftCorner<3, 3>() + M.topLeftCorner<3, 3>().transpose())).eval();
+    return M;
 }
 
 Matrix6d rigidMassMatrix(std::span<const Vector3d> r, std::span<const double> mass, std::span<const double> radius)

@@ -27,6 +27,11 @@ RigidResistance rigidResistance(std::span<const Eigen::Vector3d> r, std::span<co
 // Inertialess motion: A (V, Omega) = b + (F_ext, T_ext). Returns (V, Omega).
 Vector6d inertialessMotion(const RigidResistance& res, const Vector6d& external);
 
+// The mobility A^-1 of a resistance of rigidResistance's form, A = [[C I, -[m]x], [[m]x, D]] (C > 0, D and its
+// Schur complement D + [m]x [m]x / C positive definite), by its 3x3 blocks: with P the inverse of that Schur
+// complement, A^-1 = [[I/C + [m]x P [m]x^T / C^2, [m]x P / C], [-P [m]x / C, P]] (symmetric).
+Matrix6d rigidMobility(const RigidResistance& res);
+
 // Mass matrix diag(m I, J) of a rigid sphere cluster (world frame): m = sum m_k,
 // J = sum m_k (|r_k|^2 I - r_k r_k^T) + 2/5 m_k a_k^2 I.
 Matrix6d rigidMassMatrix(std::span<const Eigen::Vector3d> r, std::span<const double> mass,

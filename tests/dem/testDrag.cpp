@@ -2,10 +2,14 @@
 // integration of drag in the inertial scheme (terminal velocity approached as 1 - e^{-t Sp/m}).
 #include "DemTestSupport.h"
 #include "Drag.h"
+#include "RigidFiber.h"
 
 #include <catch2/catch.hpp>
 
+#include <Eigen/LU>
+
 #include <cmath>
+#include <random>
 #include <numbers>
 #include <sstream>
 
@@ -93,4 +97,36 @@ TEST_CASE("the drag of inertialess rigid fibers takes the slip of the step they 
     INFO("speed " << speed << " m/s, terminal " << terminal << ", Stokes " << stokes);
     // The fixed point of v_{n+1} = F / Sp(v_n) contracts by ~0.09 per step: converged to round-off in 30.
     CHECK(speed / terminal == Approx(1.0).margin(1e-9));
+}
+
+TEST_CASE("a rigid fiber's mobility by 3x3 blocks is the inverse of its drag resistance", "[dem][drag]")
+{
+    // Random clusters with unequal drag coefficients (so the first moment m about the centroid is not zero and
+    // the blocks couple), with and without rotational drag: rigidMobility against Eigen's full-pivot LU inverse
+    // and against the LDLT solve of inertialessMotion.
+    std::mt19937 rng(7);
+    // Sphere coefficients of 3.5 um spheres in 1000 Pa s: 6 pi mu a ~ 0.066 N s/m, 8 pi mu a^3 ~ 1.1e-12 N m s,
+    // each scaled by 0.5-2; three or more spheres (two alone spin freely about their axis without rotational drag).
+    std::uniform_real_distribution<double> coord(-3e-5, 3e-5), scale(0.5, 2.0);
+    for (int trial = 0; trial < 20; ++trial) {
+        const int count = 3 + trial % 8;
+        std::vector<Eigen::Vector3d> r(static_cast<std::size_t>(count)), u(r.size(), Eigen::Vector3d::Zero()), w = u;
+        std::vector<double> sp(r.size()), cr(r.size());
+        for (std::size_t k = 0; k < r.size(); ++k) {
+            r[k] = Eigen::Vector3d(coord(rng), coord(rng), coord(rng));
+            sp[k] = 0.066 * scale(rng);
+            cr[k] = trial % 2 == 0 ? 0.0 : 1.1e-12 * scale(rng);
+        }
+        const fnz::dem::RigidResistance res = fnz::dem::rigidResistance(r, u, w, sp, cr);
+        REQUIRE_FALSE(res.A.topRightCorner<3, 3>().isZero()); // the coupled case
+        const fnz::dem::Matrix6d M = fnz::dem::rigidMobility(res);
+        const fnz::dem::Matrix6d reference = res.A.fullPivLu().inverse();
+        CHECK((M - reference).norm() <= 1e-10 * reference.norm());
+        // A load (N, N m) gives the velocity the LDLT solve of inertialessMotion gives.
+        fnz::dem::Vector6d load;
+        load << 1e-6, -2e-6, 0.5e-6, 3e-11, -1e-11, 2e-11;
+        const fnz::dem::Vector6d v = fnz::dem::inertialessMotion(res, load);
+        CHECK((M * load - v).norm() <= 1e-10 * v.norm());
+        CHECK((M - M.transpose()).norm() == 0.0);
+    }
 }
