@@ -71,24 +71,6 @@ template <int D> Eigen::Matrix<double, D, 1> localVelocity(const ContactConstrai
     return v;
 }
 
-// The normal component of localVelocity alone.
-double normalVelocity(const ContactConstraint& c, std::span<const Vector6d> U)
-{
-    const Vector3d n = c.frame.row(0).transpose();
-    double v = 0.0;
-    auto side = [&](int body, const Vector3d& r, double sign) {
-        if (body < 0) {
-            v += sign * n.dot(c.surfaceVelocity);
-            return;
-        }
-        const Vector6d& u = U[static_cast<std::size_t>(body)];
-        v += sign * n.dot(u.head<3>() + u.tail<3>().cross(r));
-    };
-    side(c.b, c.rb, 1.0);
-    side(c.a, c.ra, -1.0);
-    return v;
-}
-
 // Projection onto the disk (or ball) of radius `limit`.
 template <class V> V clampNorm(const V& x, double limit)
 {
@@ -116,6 +98,23 @@ struct SweepResidual {
 };
 
 } // namespace
+
+double normalVelocity(const ContactConstraint& c, std::span<const Vector6d> U)
+{
+    const Vector3d n = c.frame.row(0).transpose();
+    double v = 0.0;
+    auto side = [&](int body, const Vector3d& r, double sign) {
+        if (body < 0) {
+            v += sign * n.dot(c.surfaceVelocity);
+            return;
+        }
+        const Vector6d& u = U[static_cast<std::size_t>(body)];
+        v += sign * n.dot(u.head<3>() + u.tail<3>().cross(r));
+    };
+    side(c.b, c.rb, 1.0);
+    side(c.a, c.ra, -1.0);
+    return v;
+}
 
 void ConstraintSolver::colour(std::span<const ContactConstraint> constraints, std::size_t bodies)
 {

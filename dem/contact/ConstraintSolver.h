@@ -51,6 +51,9 @@ struct ContactLoadPair {
     Eigen::Vector3d torque = Eigen::Vector3d::Zero(); // N m, rolling resistance only
 };
 
+// The normal velocity of side b relative to side a at the contact point, for body velocities U, m/s.
+double normalVelocity(const ContactConstraint& c, std::span<const Vector6d> U);
+
 enum class FrictionCone { exact, convex };
 
 struct ConstraintSettings {

@@ -33,6 +33,9 @@ std::string diameters(double metres, double d) { return foam::formatNumber(metre
 
 // Repeated solves with the rotation shifts of the gaps at most.
 constexpr int maxRotationPasses = 3;
+// Candidates without load whose gap the step's motion leaves open by more than this many contacts/tolerance are
+// no constraints (checked again at the solved motion): the solver's own working-set margin.
+constexpr double screenMargin = 50.0;
 
 // (R(theta) - I - [theta]x) r: how far the exact rotation by theta moves the point r beyond theta x r.
 Vector3d rotationExcess(const Vector3d& theta, const Vector3d& r)
@@ -133,18 +136,17 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
     const std::size_t P = c.pairCount(), W = c.wallSphere().size(), n = P + W;
     const std::span<const Vector3d> x = in.x;
     const std::span<const double> radius = in.radius;
-    constraints_.resize(n);
-    loads_.resize(n);
     startGap_.resize(n);
-    centreArm_.resize(n);
+    slot_.resize(n);
     OverlapTracker deepest;
 
-    // 1. One constraint per candidate at the current state (side a: sphere i or the wall, side b: sphere j).
+    // 1. The constraint of a candidate at the current state (side a: sphere i or the wall, side b: sphere j).
     //    With the scheme's free motion given, a side's arm is taken in the free end configuration (R r) and
     //    the gap is shifted by how far the free motion of the contact point, along n, differs from dt times the
     //    free velocity there: the solved gap is then that of the end positions (to first order in the
-    //    contacts' velocity change).
+    //    contacts' velocity change). Returns the gap at the start of the step.
     const bool freeMotion = !bodies->freeDisplacement.empty();
+    const std::vector<Vector6d> freeU(bodies->velocity.begin(), bodies->velocity.end()); // the free velocities
     // One side of a contact: the sphere centre and the contact point on its surface. Returns the gap shift of
     // the side's free motion and sets the contact point's arm about the fiber's reference point (in the free
     // end configuration: the centre's arm turned, the point at the same offset along n) and the centre's arm.
@@ -155,18 +157,17 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
         double shift = 0.0;
         if (freeMotion) {
             const Vector3d turned = bodies->freeRotation[b] * centreArm;
-            const Vector6d& U0 = bodies->velocity[b];
+            const Vector6d& U0 = freeU[b];
             shift = nrm.dot(bodies->freeDisplacement[b] + turned - centreArm - in.dt * (U0.head<3>() + U0.tail<3>().cross(turned)));
             centreArm = turned;
         }
         arm = centreArm + (point - centre);
         return shift;
     };
-    parallelFor(P, serialSpheres, [&](std::size_t p) {
+    auto pairConstraint = [&](std::size_t p, ContactConstraint& k, CentreArms& arms) {
         const int i = pl.i[p], j = pl.j[p];
         const Vector3d d = x[j] - x[i] + pl.shiftOf(p);
         const double r = d.norm();
-        ContactConstraint& k = constraints_[p];
         k = ContactConstraint{}; // every field anew: the slot may have held a lubrication damper last step
         const Vector3d nrm = d / r;
         k.a = in.fiber[i];
@@ -176,20 +177,16 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
         k.gap = r - radius[i] - radius[j];
         const double start = k.gap;
         // Sphere j's contact point is x_j + shift - a_j n in the image frame, x_j - a_j n relative to its fiber.
-        k.gap += side(k.b, x[j], x[j] - radius[j] * nrm, nrm, k.rb, centreArm_[p].b) -
-                 side(k.a, x[i], x[i] + radius[i] * nrm, nrm, k.ra, centreArm_[p].a);
-        startGap_[p] = start;
+        k.gap += side(k.b, x[j], x[j] - radius[j] * nrm, nrm, k.rb, arms.b) - side(k.a, x[i], x[i] + radius[i] * nrm, nrm, k.ra, arms.a);
         k.friction = fiber_.friction;
         k.rollingFriction = fiber_.rollingFriction;
         k.rollingRadius = radius[i] * radius[j] / (radius[i] + radius[j]);
-        loads_[p] = pairLoad_[p];
-        if (start < 0.0) deepest.record(-start, i, false);
-    });
-    parallelFor(W, serialSpheres, [&](std::size_t w) {
+        return start;
+    };
+    auto wallConstraint = [&](std::size_t w, ContactConstraint& k, CentreArms& arms) {
         const int i = c.wallSphere()[w];
         double distance = 0.0;
         const PlaneWall plane = c.wallPlane(w, x[i], in.walls, distance);
-        ContactConstraint& k = constraints_[P + w];
         k = ContactConstraint{}; // every field anew (see above)
         k.a = -1;
         k.b = in.fiber[i];
@@ -198,38 +195,34 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
         k.surfaceVelocity = plane.velocity;
         k.gap = distance - radius[i];
         const double start = k.gap;
-        k.gap += side(k.b, x[i], x[i] - radius[i] * plane.normal, plane.normal, k.rb, centreArm_[P + w].b);
-        centreArm_[P + w].a.setZero();
-        startGap_[P + w] = start;
+        k.gap += side(k.b, x[i], x[i] - radius[i] * plane.normal, plane.normal, k.rb, arms.b);
+        arms.a.setZero();
         k.friction = wall_.friction;
         k.rollingFriction = wall_.rollingFriction;
         k.rollingRadius = radius[i];
-        loads_[P + w] = wallPairLoad_[w];
-        if (start < 0.0) deepest.record(-start, i, true);
+        return start;
+    };
+    auto candidateConstraint = [&](std::size_t m, ContactConstraint& k, CentreArms& arms) {
+        return m < P ? pairConstraint(m, k, arms) : wallConstraint(m - P, k, arms);
+    };
+    auto warmStart = [&](std::size_t m) -> ContactLoadPair& { return m < P ? pairLoad_[m] : wallPairLoad_[m - P]; };
+
+    // Only candidates that can touch within the step become constraints (most speculative candidates never
+    // do): those with a load last step, a lubrication film, or a gap that the free motion leaves open by less
+    //    than screenMargin tolerances at the end of the step. The others are checked at the solved motion
+    //    below, and those it brings that close join the solve.
+    const double margin = screenMargin * solverSettings_.tolerance;
+    parallelFor(n, serialSpheres, [&](std::size_t m) {
+        ContactConstraint k;
+        CentreArms arms;
+        const double start = candidateConstraint(m, k, arms);
+        startGap_[m] = start;
+        const ContactLoadPair& warm = warmStart(m);
+        const bool lubricated = lubrication_ && m < P && start < cutoff_;
+        const bool loaded = !warm.force.isZero() || !warm.torque.isZero();
+        slot_[m] = loaded || lubricated || k.gap + in.dt * normalVelocity(k, freeU) < margin ? 1 : 0;
+        if (start < 0.0) deepest.record(-start, m < P ? pl.i[m] : c.wallSphere()[m - P], m >= P);
     });
-    // Lubrication: a normal damper on every pair closer than the cutoff, with the pair's geometry (after the
-    //    contacts and walls in constraints_).
-    lubPair_.clear();
-    if (lubrication_) {
-        lubLoad_.resize(P);
-        lubricated_.assign(P, 0);
-        for (std::size_t p = 0; p < P; ++p)
-            if (startGap_[p] < cutoff_) lubPair_.push_back(static_cast<int>(p));
-        constraints_.resize(n + lubPair_.size());
-        loads_.resize(n + lubPair_.size());
-        for (std::size_t m = 0; m < lubPair_.size(); ++m) {
-            const std::size_t p = static_cast<std::size_t>(lubPair_[m]);
-            const int i = pl.i[p], j = pl.j[p];
-            const double aStar = radius[i] * radius[j] / (radius[i] + radius[j]);
-            const double h = std::max(startGap_[p], minGap_);
-            ContactConstraint& k = constraints_[n + m];
-            k = constraints_[p];
-            k.friction = k.rollingFriction = 0.0;
-            k.damping = sixPiMu_ * aStar * aStar * (1.0 / h - 1.0 / cutoff_);
-            loads_[n + m] = lubLoad_[p];
-            lubricated_[p] = 1;
-        }
-    }
     largest_ = deepest.result();
     stats_.largestPenetration = std::max(stats_.largestPenetration, largest_.overlap);
     if (largest_.overlap > maxOverlap_ * sphereDiameter_)
@@ -239,34 +232,100 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
                                  foam::formatNumber(maxOverlap_) +
                                  " (hard contacts leave only what the step's nonlinear motion adds to contacts/tolerance): "
                                  "lower time/maxStrainPerStep"};
+    // The constraints of the kept candidates (slot_[m] = 1) in candidate order, then the lubrication dampers
+    // (a normal damper on every pair closer than the cutoff, with the pair's geometry); slot_[m] becomes the
+    // candidate's constraint index (-1: not a constraint).
+    auto buildConstraints = [&]() {
+        kept_.clear();
+        for (std::size_t m = 0; m < n; ++m) {
+            slot_[m] = slot_[m] ? static_cast<int>(kept_.size()) : -1;
+            if (slot_[m] >= 0) kept_.push_back(static_cast<int>(m));
+        }
+        const std::size_t K = kept_.size();
+        constraints_.resize(K);
+        loads_.resize(K);
+        centreArm_.resize(K);
+        parallelFor(K, serialSpheres, [&](std::size_t e) {
+            const std::size_t m = static_cast<std::size_t>(kept_[e]);
+            candidateConstraint(m, constraints_[e], centreArm_[e]);
+            loads_[e] = warmStart(m);
+        });
+        lubPair_.clear();
+        if (!lubrication_) return;
+        lubLoad_.resize(P);
+        lubricated_.assign(P, 0);
+        for (std::size_t e = 0; e < K && static_cast<std::size_t>(kept_[e]) < P; ++e)
+            if (startGap_[static_cast<std::size_t>(kept_[e])] < cutoff_) lubPair_.push_back(kept_[e]);
+        constraints_.resize(K + lubPair_.size());
+        loads_.resize(K + lubPair_.size());
+        for (std::size_t l = 0; l < lubPair_.size(); ++l) {
+            const std::size_t p = static_cast<std::size_t>(lubPair_[l]);
+            const int i = pl.i[p], j = pl.j[p];
+            const double aStar = radius[i] * radius[j] / (radius[i] + radius[j]);
+            const double h = std::max(startGap_[p], minGap_);
+            ContactConstraint& k = constraints_[K + l];
+            k = constraints_[static_cast<std::size_t>(slot_[p])];
+            k.friction = k.rollingFriction = 0.0;
+            k.damping = sixPiMu_ * aStar * aStar * (1.0 / h - 1.0 / cutoff_);
+            loads_[K + l] = lubLoad_[p];
+            lubricated_[p] = 1;
+        }
+    };
+    buildConstraints();
 
     // 2. The constraint problem. The gaps are linear in the motion; a fiber turning by theta = Omega dt moves a
     //    contact point at arm r by (R(theta) - I) r, not theta x r, and the difference (second order in
     //    theta) can exceed the tolerance where contacts turn fibers fast. So the solve is repeated (warm) with
     //    each gap shifted by that difference at the solved velocities, until the shifts settle.
     solverSettings_.dt = in.dt;
-    const std::vector<Vector6d> free = freeMotion ? std::vector<Vector6d>(bodies->velocity.begin(), bodies->velocity.end())
-                                                  : std::vector<Vector6d>{};
-    const std::vector<Vector6d> start(bodies->velocity.begin(), bodies->velocity.end());
-    baseGap_.resize(n);
-    for (std::size_t k = 0; k < n; ++k) baseGap_[k] = constraints_[k].gap;
+    const std::vector<Vector6d> free = freeMotion ? freeU : std::vector<Vector6d>{};
     int iterations = 0;
-    for (int pass = 0;; ++pass) {
-        const auto started = std::chrono::steady_clock::now();
-        report_ = solver_.solve(bodies->mobility, bodies->velocity, constraints_, loads_, solverSettings_);
-        stats_.solverSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-        stats_.constraintUpdates += report_.updates;
-        iterations += report_.iterations;
-        if (!report_.converged || pass == maxRotationPasses) break;
-        const double change = parallelMax(n, serialSpheres, 0.0, [&](std::size_t k) {
-            ContactConstraint& con = constraints_[k];
-            const double shifted = baseGap_[k] + rotationShift(con, centreArm_[k], bodies->velocity, free, in.dt);
-            const double moved = std::abs(shifted - con.gap);
-            con.gap = shifted;
-            return moved;
-        });
-        if (change <= 0.1 * solverSettings_.tolerance) break;
-        std::copy(start.begin(), start.end(), bodies->velocity.begin());
+    for (;;) {
+        const std::size_t K = kept_.size();
+        baseGap_.resize(K);
+        for (std::size_t k = 0; k < K; ++k) baseGap_[k] = constraints_[k].gap;
+        for (int pass = 0;; ++pass) {
+            const auto started = std::chrono::steady_clock::now();
+            report_ = solver_.solve(bodies->mobility, bodies->velocity, constraints_, loads_, solverSettings_);
+            stats_.solverSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+            stats_.constraintUpdates += report_.updates;
+            iterations += report_.iterations;
+            if (!report_.converged || pass == maxRotationPasses) break;
+            const double change = parallelMax(K, serialSpheres, 0.0, [&](std::size_t k) {
+                ContactConstraint& con = constraints_[k];
+                const double shifted = baseGap_[k] + rotationShift(con, centreArm_[k], bodies->velocity, free, in.dt);
+                const double moved = std::abs(shifted - con.gap);
+                con.gap = shifted;
+                return moved;
+            });
+            if (change <= 0.1 * solverSettings_.tolerance) break;
+            std::copy(freeU.begin(), freeU.end(), bodies->velocity.begin());
+        }
+        if (!report_.converged) break;
+        // Candidates left out whose gap the solved motion closes to within the margin join (slot -2), and the
+        // problem is solved again from this solution; until the solved motion leaves every other gap open.
+        const std::span<const Vector6d> solved(bodies->velocity.begin(), bodies->velocity.end());
+        const long joined = parallelPick(
+            n, serialSpheres, 0L,
+            [&](std::size_t m) {
+                if (slot_[m] >= 0) return 0L;
+                ContactConstraint k;
+                CentreArms arms;
+                candidateConstraint(m, k, arms);
+                if (k.gap + in.dt * normalVelocity(k, solved) >= margin) return 0L;
+                slot_[m] = -2;
+                return 1L;
+            },
+            [](long a, long b) { return a + b; });
+        stats_.constraints += static_cast<double>(K);
+        stats_.candidates += static_cast<double>(n);
+        if (joined == 0) break;
+        stats_.joined += joined;
+        for (std::size_t e = 0; e < K; ++e) warmStart(static_cast<std::size_t>(kept_[e])) = loads_[e];
+        for (std::size_t l = 0; l < lubPair_.size(); ++l) lubLoad_[static_cast<std::size_t>(lubPair_[l])] = loads_[K + l];
+        for (int& m : slot_) m = m == -1 ? 0 : 1;
+        buildConstraints();
+        std::copy(freeU.begin(), freeU.end(), bodies->velocity.begin());
     }
     report_.iterations = iterations;
     ++stats_.solves;
@@ -293,10 +352,20 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
     // 3. Loads on the spheres: the constraint's load acts on side b (sphere j or the wall's sphere) at its
     //    contact point; sphere i receives the opposite.
     fresh_.assign(P, 0);
+    const std::size_t K = kept_.size();
     parallelFor(P, serialSpheres, [&](std::size_t p) {
-        const ContactConstraint& k = constraints_[p];
+        const int e = slot_[p];
+        if (e < 0) { // no constraint: no load
+            touching_[p] = 0;
+            pairLoad_[p] = ContactLoadPair{};
+            force_[p].setZero();
+            torqueI_[p].setZero();
+            torqueJ_[p].setZero();
+            return;
+        }
+        const ContactConstraint& k = constraints_[static_cast<std::size_t>(e)];
         const Vector3d nrm = k.frame.row(0).transpose();
-        const ContactLoadPair& l = loads_[p];
+        const ContactLoadPair& l = loads_[static_cast<std::size_t>(e)];
         const int i = pl.i[p], j = pl.j[p];
         const bool active = l.force.dot(nrm) > 0.0;
         fresh_[p] = active && !touching_[p] ? 1 : 0;
@@ -309,8 +378,8 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
     for (std::size_t m = 0; m < lubPair_.size(); ++m) {
         // The squeeze film acts along n on sphere j (load l), sphere i gets the opposite.
         const std::size_t p = static_cast<std::size_t>(lubPair_[m]);
-        const ContactLoadPair& l = loads_[n + m];
-        const Vector3d nrm = constraints_[p].frame.row(0).transpose();
+        const ContactLoadPair& l = loads_[K + m];
+        const Vector3d nrm = constraints_[static_cast<std::size_t>(slot_[p])].frame.row(0).transpose();
         const int i = pl.i[p], j = pl.j[p];
         lubLoad_[p] = l;
         force_[p] -= l.force;
@@ -318,10 +387,18 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
         torqueJ_[p] += (-radius[j] * nrm).cross(l.force);
     }
     parallelFor(W, serialSpheres, [&](std::size_t w) {
-        const ContactConstraint& k = constraints_[P + w];
-        const Vector3d nrm = k.frame.row(0).transpose();
-        const ContactLoadPair& l = loads_[P + w];
+        const int e = slot_[P + w];
         const int i = c.wallSphere()[w];
+        if (e < 0) {
+            wallTouching_[w] = 0;
+            wallPairLoad_[w] = ContactLoadPair{};
+            wallLoad_[w].setZero();
+            wallTorque_[w].setZero();
+            return;
+        }
+        const ContactConstraint& k = constraints_[static_cast<std::size_t>(e)];
+        const Vector3d nrm = k.frame.row(0).transpose();
+        const ContactLoadPair& l = loads_[static_cast<std::size_t>(e)];
         wallTouching_[w] = l.force.dot(nrm) > 0.0 ? 1 : 0;
         wallPairLoad_[w] = l;
         wallLoad_[w] = l.force;
@@ -341,6 +418,10 @@ std::string HardContactLaw::summary(double d) const
     if (stats_.solverSeconds > 0.0)
         s << "; solver " << stats_.constraintUpdates / stats_.solverSeconds << " contact-iterations/s ("
           << stats_.constraintUpdates << " constraint updates in " << stats_.solverSeconds << " s of this run)";
+    if (stats_.candidates > 0.0)
+        s << "; constraints for " << 100.0 * stats_.constraints / stats_.candidates
+          << " % of the candidates (the others could not touch within their steps), " << stats_.joined
+          << " joined at the solved motion";
     return s.str();
 }
 

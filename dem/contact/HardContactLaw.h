@@ -33,6 +33,10 @@ struct HardContactStats {
     // and the wall time of the solves, s.
     double constraintUpdates = 0.0;
     double solverSeconds = 0.0;
+    // Constraints solved and candidates seen, summed over solves (the share that could touch within the step),
+    // and candidates left out that the solved motion brought near and that joined a second solve.
+    double constraints = 0.0, candidates = 0.0;
+    long joined = 0;
 };
 
 class HardContactLaw : public ContactLaw {
@@ -52,11 +56,13 @@ public:
     {
         return ContactLaw::memoryBytes() + solver_.memoryBytes() + keptLub_.memoryBytes() + keptPairs_.memoryBytes() +
                keptWalls_.memoryBytes() +
-               capacityBytes(constraints_, baseGap_, startGap_, centreArm_, pairLoad_, wallPairLoad_, lubLoad_, lubPair_, loads_);
+               capacityBytes(constraints_, baseGap_, startGap_, slot_, kept_, centreArm_, pairLoad_, wallPairLoad_, lubLoad_, lubPair_,
+                             loads_);
     }
     const HardContactStats& stats() const { return stats_; }
     const ConstraintReport& lastReport() const { return report_; }
-    // The constraints and their loads (on side b) of the last solve, pairs first (candidate order), then walls.
+    // The constraints and their loads (on side b) of the last solve: the candidates that could touch within the
+    // step, pairs first (candidate order), then walls, then lubrication dampers.
     const std::vector<ContactConstraint>& constraints() const { return constraints_; }
     const std::vector<ContactLoadPair>& loads() const { return loads_; }
 
@@ -75,8 +81,10 @@ private:
     ConstraintSolver solver_;
     std::vector<ContactConstraint> constraints_;
     std::vector<double> baseGap_;  // the constraints' gaps before the rotation shifts
-    std::vector<double> startGap_; // the gaps at the start of the step (the penetration record)
-    std::vector<CentreArms> centreArm_;
+    std::vector<double> startGap_; // per candidate: the gap at the start of the step (the penetration record)
+    // Per candidate its constraint (-1: none, it cannot touch within the step); per constraint its candidate.
+    std::vector<int> slot_, kept_;
+    std::vector<CentreArms> centreArm_; // per constraint
     std::vector<ContactLoadPair> pairLoad_, wallPairLoad_; // the last solution per candidate (warm start)
     // Lubrication: on, cutoff and smallest gap (m), 6 pi mu; per pair the last squeeze-film force (warm start)
     // and the pairs lubricated in this step (their dampers follow the contacts in constraints_).

@@ -142,6 +142,53 @@ TEST_CASE("hard contacts: external loads exist only once set, and a checkpoint c
     CHECK(plain.fiberContactFields().wallForce[0] == 0.0);
 }
 
+TEST_CASE("hard contacts: a chain pushed down a stack moves the chain below a gap it closes within the step",
+          "[dem][hard]")
+{
+    // Three chains along x stacked in z in a still melt: A on top, 0.01 d above B, which is 0.1 d above C. A is
+    // pushed down by F with F dt / zeta = 0.6 d (zeta = 5 Sp, the chain's translational drag). At the free
+    // motion only A moves, so B and C look apart (0.1 d, more than the screen's margin): the gap B-C is no
+    // constraint at first, and A's contact then pushes B through it unless the solved motion is checked against
+    // the gaps left out. Exact: all three end the step touching, moving together,
+    // 3 dC + 2 g_BC + g_AB = F dt / zeta, so C moves by (0.6 - 0.2 - 0.01) d / 3 = 0.13 d in the first step.
+    const double dt = 1e-3, zeta = 5.0 * Sp, F = 0.6 * d * zeta / dt;
+    const double zC = 0.0, zB = zC + 1.1 * d, zA = zB + 1.01 * d;
+    std::ostringstream s;
+    s.precision(17);
+    s << "flow { type simpleShear; shearRate 1e-9; }\nfluid { mu " << viscosity << "; rho 0; }\n"
+      << "fibers { model rigid; layout chain; rings 5; ringSpacing 4e-6; sphereDiameter 4e-6; placement {\n"
+      << "  A { centre (0 0 " << zA << "); direction (1 0 0); }\n  B { centre (0 0 " << zB << "); direction (1 0 0); }\n"
+      << "  C { centre (0 0 " << zC << "); direction (1 0 0); }\n} }\n"
+      << "contacts { model hard; friction 0.4; }\ntime { endTime 0.01; writeInterval 0.01; deltaT " << dt << "; }\n"
+      << "physics { contacts on; }\n";
+    dem::Engine e(sceneFromText(s.str()));
+    const dem::FiberArrays& f = e.store().fibers;
+    REQUIRE(f.size() == 3);
+    for (int k = f.firstSphere[0]; k < f.firstSphere[0] + f.sphereCount[0]; ++k) e.externalForce()[static_cast<std::size_t>(k)] = Vector3d(0, 0, -F / 5.0);
+    // The chains' heights, bottom (C) first (the spatial sort may renumber them; the stack keeps its order).
+    auto heights = [&]() {
+        std::vector<double> z(f.centroid.size());
+        for (std::size_t n = 0; n < z.size(); ++n) z[n] = f.centroid[n].z();
+        std::sort(z.begin(), z.end());
+        return z;
+    };
+    e.step();
+    const std::vector<double> z1 = heights();
+    const double tolerance = e.scene().contacts.tolerance * d;
+    INFO("displacements A " << (zA - z1[2]) / d << " d, B " << (zB - z1[1]) / d << " d, C " << (zC - z1[0]) / d << " d");
+    CHECK(zC - z1[0] == Approx(0.13 * d).margin(3.0 * tolerance));
+    CHECK(zB - z1[1] == Approx(0.23 * d).margin(3.0 * tolerance));
+    CHECK(zA - z1[2] == Approx(0.24 * d).margin(3.0 * tolerance));
+    // The five sphere pairs B-C joined the solve after it (the screen had left them out).
+    const auto& law = dynamic_cast<const dem::HardContactLaw&>(*e.contactLaw());
+    CHECK(law.stats().joined == 5);
+    // Moving together on: each step moves all three by F dt / (3 zeta) = 0.2 d, without penetration.
+    e.step();
+    const std::vector<double> z2 = heights();
+    for (int n = 0; n < 3; ++n) CHECK(z1[n] - z2[n] == Approx(0.2 * d).margin(3.0 * tolerance));
+    CHECK(e.contactLaw()->largestOverlap().overlap <= tolerance);
+}
+
 TEST_CASE("hard contacts: a spatial sort of a pressed stack carries the warm start over, reversed with its pairs",
           "[dem][hard][sort]")
 {
@@ -360,7 +407,11 @@ std::vector<ContactPower> contactPowers(const dem::Engine& e)
         p.power = l.force.dot(point(c.b, c.rb) - point(c.a, c.ra)) + l.torque.dot(spin(c.b) - spin(c.a));
         const double normal = l.force.dot(c.frame.row(0).transpose());
         p.correction = normal * std::max(0.0, -c.gap) / dt;
-        p.bound = (l.force.norm() + l.torque.norm() / std::max(c.rollingRadius, 1e-300)) * tolerance / dt;
+        // The solver's convergence bounds each part of a contact's local law by the tolerance over the step: the
+        // end gap |g + dt v_n| (normal), the sticking slip dt |v_t| and the rolling dt R |omega_rel|; so the
+        // residual power is at most (lambda_n + |lambda_t| + |tau| / R) tolerance / dt.
+        const double tangential = (l.force - normal * c.frame.row(0).transpose()).norm();
+        p.bound = (std::abs(normal) + tangential + l.torque.norm() / std::max(c.rollingRadius, 1e-300)) * tolerance / dt;
         out.push_back(p);
     }
     return out;
@@ -564,7 +615,7 @@ TEST_CASE("hard contacts: a run continues bit for bit from a checkpoint (warm st
     }
     SECTION("two threads")
     {
-        REQUIRE(dynamic_cast<const dem::HardContactLaw&>(*whole.contactLaw()).constraints().size() > 1024); // parallel sweeps
+        // (The solver's parallel sweeps need more constraints than this cell has: testConstraintSolver.cpp.)
         dem::setThreadCount(2);
         dem::Engine two(scene);
         for (int n = 0; n < 24; ++n) two.step();
