@@ -53,7 +53,7 @@ RigidResistance rigidResistance(std::span<const Vector3d> r, std::span<const Vec
 
 Vector6d inertialessMotion(const RigidResistance& res, const Vector6d& external)
 {
-    return res.A.ldlt().solve(res.b + external);
+    return rigidMobility(res) * (res.b + external);
 }
 
 Matrix6d rigidMobility(const RigidResistance& res)

@@ -24,7 +24,7 @@ RigidResistance rigidResistance(std::span<const Eigen::Vector3d> r, std::span<co
                                 std::span<const Eigen::Vector3d> omegaF, std::span<const double> Sp,
                                 std::span<const double> Cr);
 
-// Inertialess motion: A (V, Omega) = b + (F_ext, T_ext). Returns (V, Omega).
+// Inertialess motion: A (V, Omega) = b + (F_ext, T_ext), by rigidMobility. Returns (V, Omega).
 Vector6d inertialessMotion(const RigidResistance& res, const Vector6d& external);
 
 // The mobility A^-1 of a resistance of rigidResistance's form, A = [[C I, -[m]x], [[m]x, D]] (C > 0, D and its

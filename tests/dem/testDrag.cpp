@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include <cmath>
@@ -103,7 +104,7 @@ TEST_CASE("a rigid fiber's mobility by 3x3 blocks is the inverse of its drag res
 {
     // Random clusters with unequal drag coefficients (so the first moment m about the centroid is not zero and
     // the blocks couple), with and without rotational drag: rigidMobility against Eigen's full-pivot LU inverse
-    // and against the LDLT solve of inertialessMotion.
+    // and against an LDLT solve.
     std::mt19937 rng(7);
     // Sphere coefficients of 3.5 um spheres in 1000 Pa s: 6 pi mu a ~ 0.066 N s/m, 8 pi mu a^3 ~ 1.1e-12 N m s,
     // each scaled by 0.5-2; three or more spheres (two alone spin freely about their axis without rotational drag).
@@ -122,10 +123,10 @@ TEST_CASE("a rigid fiber's mobility by 3x3 blocks is the inverse of its drag res
         const fnz::dem::Matrix6d M = fnz::dem::rigidMobility(res);
         const fnz::dem::Matrix6d reference = res.A.fullPivLu().inverse();
         CHECK((M - reference).norm() <= 1e-10 * reference.norm());
-        // A load (N, N m) gives the velocity the LDLT solve of inertialessMotion gives.
+        // A load (N, N m) gives the velocity an LDLT solve of the resistance gives (inertialessMotion uses M).
         fnz::dem::Vector6d load;
         load << 1e-6, -2e-6, 0.5e-6, 3e-11, -1e-11, 2e-11;
-        const fnz::dem::Vector6d v = fnz::dem::inertialessMotion(res, load);
+        const fnz::dem::Vector6d v = res.A.ldlt().solve(load);
         CHECK((M * load - v).norm() <= 1e-10 * v.norm());
         CHECK((M - M.transpose()).norm() == 0.0);
     }
