@@ -353,19 +353,17 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
     //    contact point; sphere i receives the opposite.
     fresh_.assign(P, 0);
     const std::size_t K = kept_.size();
+    // A candidate without a constraint carries no load.
+    static const ContactLoadPair none{};
+    auto loadOf = [&](std::size_t m) -> const ContactLoadPair& {
+        return slot_[m] >= 0 ? loads_[static_cast<std::size_t>(slot_[m])] : none;
+    };
+    auto normalOf = [&](std::size_t m) -> Vector3d {
+        return slot_[m] >= 0 ? Vector3d(constraints_[static_cast<std::size_t>(slot_[m])].frame.row(0).transpose()) : Vector3d::UnitZ();
+    };
     parallelFor(P, serialSpheres, [&](std::size_t p) {
-        const int e = slot_[p];
-        if (e < 0) { // no constraint: no load
-            touching_[p] = 0;
-            pairLoad_[p] = ContactLoadPair{};
-            force_[p].setZero();
-            torqueI_[p].setZero();
-            torqueJ_[p].setZero();
-            return;
-        }
-        const ContactConstraint& k = constraints_[static_cast<std::size_t>(e)];
-        const Vector3d nrm = k.frame.row(0).transpose();
-        const ContactLoadPair& l = loads_[static_cast<std::size_t>(e)];
+        const Vector3d nrm = normalOf(p);
+        const ContactLoadPair& l = loadOf(p);
         const int i = pl.i[p], j = pl.j[p];
         const bool active = l.force.dot(nrm) > 0.0;
         fresh_[p] = active && !touching_[p] ? 1 : 0;
@@ -379,7 +377,7 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
         // The squeeze film acts along n on sphere j (load l), sphere i gets the opposite.
         const std::size_t p = static_cast<std::size_t>(lubPair_[m]);
         const ContactLoadPair& l = loads_[K + m];
-        const Vector3d nrm = constraints_[static_cast<std::size_t>(slot_[p])].frame.row(0).transpose();
+        const Vector3d nrm = normalOf(p);
         const int i = pl.i[p], j = pl.j[p];
         lubLoad_[p] = l;
         force_[p] -= l.force;
@@ -387,18 +385,9 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
         torqueJ_[p] += (-radius[j] * nrm).cross(l.force);
     }
     parallelFor(W, serialSpheres, [&](std::size_t w) {
-        const int e = slot_[P + w];
         const int i = c.wallSphere()[w];
-        if (e < 0) {
-            wallTouching_[w] = 0;
-            wallPairLoad_[w] = ContactLoadPair{};
-            wallLoad_[w].setZero();
-            wallTorque_[w].setZero();
-            return;
-        }
-        const ContactConstraint& k = constraints_[static_cast<std::size_t>(e)];
-        const Vector3d nrm = k.frame.row(0).transpose();
-        const ContactLoadPair& l = loads_[static_cast<std::size_t>(e)];
+        const Vector3d nrm = normalOf(P + w);
+        const ContactLoadPair& l = loadOf(P + w);
         wallTouching_[w] = l.force.dot(nrm) > 0.0 ? 1 : 0;
         wallPairLoad_[w] = l;
         wallLoad_[w] = l.force;
