@@ -34,7 +34,8 @@ struct HardContactStats {
     double constraintUpdates = 0.0;
     double solverSeconds = 0.0;
     // Constraints solved and candidates seen, summed over solves (the share that could touch within the step),
-    // and candidates left out that the solved motion brought near and that joined a second solve.
+    // and candidates left out that the solved motion brought near and that joined a second solve (this process
+    // too, not checkpointed).
     double constraints = 0.0, candidates = 0.0;
     long joined = 0;
 };
