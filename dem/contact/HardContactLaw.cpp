@@ -303,12 +303,17 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
         }
         if (!report_.converged) break;
         // Candidates left out whose gap the solved motion closes to within the margin join (slot -2), and the
-        // problem is solved again from this solution; until the solved motion leaves every other gap open.
+        // problem is solved again from this solution; until the solved motion leaves every other gap open. A
+        // candidate whose fibers both kept their free velocity keeps the end gap it was left out with.
         const std::span<const Vector6d> solved(bodies->velocity.begin(), bodies->velocity.end());
+        const auto changed = [&](int body) { return body >= 0 && solved[static_cast<std::size_t>(body)] != freeU[static_cast<std::size_t>(body)]; };
         const long joined = parallelPick(
             n, serialSpheres, 0L,
             [&](std::size_t m) {
                 if (slot_[m] >= 0) return 0L;
+                const bool pair = m < P;
+                const int b = in.fiber[static_cast<std::size_t>(pair ? pl.j[m] : c.wallSphere()[m - P])];
+                if (!changed(b) && !(pair && changed(in.fiber[static_cast<std::size_t>(pl.i[m])]))) return 0L;
                 ContactConstraint k;
                 CentreArms arms;
                 candidateConstraint(m, k, arms);
