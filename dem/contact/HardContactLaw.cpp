@@ -212,6 +212,9 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
     //    than screenMargin tolerances at the end of the step. The others are checked at the solved motion
     //    below, and those it brings that close join the solve.
     const double margin = screenMargin * solverSettings_.tolerance;
+    // Whether the constraint's gap ends the step within the margin at body velocities U (the screen, and the
+    // check at the solved motion: one criterion).
+    auto mayTouch = [&](const ContactConstraint& k, std::span<const Vector6d> U) { return k.gap + in.dt * normalVelocity(k, U) < margin; };
     parallelFor(n, serialSpheres, [&](std::size_t m) {
         ContactConstraint k;
         CentreArms arms;
@@ -220,7 +223,7 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
         const ContactLoadPair& warm = warmStart(m);
         const bool lubricated = lubrication_ && m < P && start < cutoff_;
         const bool loaded = !warm.force.isZero() || !warm.torque.isZero();
-        slot_[m] = loaded || lubricated || k.gap + in.dt * normalVelocity(k, freeU) < margin ? 1 : 0;
+        slot_[m] = loaded || lubricated || mayTouch(k, freeU) ? 1 : 0;
         if (start < 0.0) deepest.record(-start, m < P ? pl.i[m] : c.wallSphere()[m - P], m >= P);
     });
     largest_ = deepest.result();
@@ -278,7 +281,8 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
     //    theta) can exceed the tolerance where contacts turn fibers fast. So the solve is repeated (warm) with
     //    each gap shifted by that difference at the solved velocities, until the shifts settle.
     solverSettings_.dt = in.dt;
-    const std::vector<Vector6d> free = freeMotion ? freeU : std::vector<Vector6d>{};
+    static const std::vector<Vector6d> noFreeMotion;
+    const std::vector<Vector6d>& free = freeMotion ? freeU : noFreeMotion; // rotationShift: empty, turns of dt Omega
     int iterations = 0;
     for (;;) {
         const std::size_t K = kept_.size();
@@ -317,7 +321,7 @@ void HardContactLaw::computeLoads(const ContactCandidates& c, const ContactInput
                 ContactConstraint k;
                 CentreArms arms;
                 candidateConstraint(m, k, arms);
-                if (k.gap + in.dt * normalVelocity(k, solved) >= margin) return 0L;
+                if (!mayTouch(k, solved)) return 0L;
                 slot_[m] = -2;
                 return 1L;
             },
